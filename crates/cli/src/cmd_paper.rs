@@ -7,28 +7,19 @@
 //! one failure does not sink the campaign; the exit status is non-zero if any case failed.
 
 use crate::plot::{self, Panel, Series};
+use crate::units::{parse_quantity, Dim};
 use crate::{CliError, CliResult};
-use hyflight_flight::cases::{
-    fly_appendix_a, APPENDIX_A_K_CD, PAPER_APOGEE_LAW_A_M, PAPER_APOGEE_LAW_B_M,
-};
+use hyflight_flight::cases::APPENDIX_A_K_CD;
 use hyflight_flight::control::ControlLaw;
-use hyflight_flight::flight::FlightOutcome;
-use hyflight_flight::hybrid::paper_system;
-use hyflight_flight::hybrid_flight::{fly_hybrid, Control, HybridCase, HybridFlight};
-use hyflight_flight::share::{estimate_shares, IspShares};
-use hyflight_thermo::{Products, RocketSystem};
+use hyflight_flight::hybrid_flight::{HybridFlight, OfControl};
+use hyflight_flight::share::IspShares;
+use hyflight_sim::campaign::{law_name, AppendixRun, CaseRun, GROSS_MASSES_KG, GROSS_OFS};
+use hyflight_sim::{output, Campaign, SimError, Trajectory};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
-use sha2::{Digest, Sha256};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
-
-/// Gross masses of the campaign, kg (S-520, S-310, S-210 class).
-pub const GROSS_MASSES_KG: [f64; 3] = [2100.0, 700.0, 233.0];
-/// Gross propellant O/F of the campaign.
-pub const GROSS_OFS: [f64; 6] = [1.6, 1.7, 1.8, 1.9, 2.0, 2.1];
-const CONTROLS: [Control; 2] = [Control::Controlled, Control::Uncontrolled];
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -44,131 +35,84 @@ pub struct Args {
     /// Drag scale k_CD for the coupled flights (default: the Appendix A fit)
     #[arg(long)]
     k_cd: Option<f64>,
-    /// Gross masses to fly, kg (default: the paper's 2100,700,233)
+    /// Gross masses to fly, kg or with a unit (default: the paper's 2100,700,233)
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
-    gross_mass: Vec<f64>,
+    gross_mass: Vec<String>,
     /// Gross O/F values to fly (default: the paper's 1.6,1.7,...,2.1)
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     of: Vec<f64>,
 }
 
-/// One flight of the campaign and what became of it.
-pub struct CaseRun {
-    pub case: HybridCase,
-    pub result: Result<(HybridFlight, IspShares), String>,
-}
+/// What `hyflight paper` owns in its output folder (cleared before a run writes, so that the
+/// folder holds exactly that run).
+const OWNED: [&str; 7] = [
+    "table1.csv",
+    "share.csv",
+    "appendix_a.csv",
+    "report.md",
+    "metadata.json",
+    "flights",
+    "figures",
+];
 
-/// The campaign's cases (gross mass × O/F × control), in table order.
-pub fn campaign_cases(masses_kg: &[f64], ofs: &[f64], k_cd: f64) -> Vec<HybridCase> {
-    let mut cases = Vec::with_capacity(masses_kg.len() * ofs.len() * 2);
-    for &m in masses_kg {
-        for &of in ofs {
-            for &c in &CONTROLS {
-                cases.push(HybridCase::paper(m, of, c, k_cd));
-            }
-        }
-    }
-    cases
-}
-
-/// Fly every case in parallel (results in case order), with a progress bar.
-pub fn run_cases(cases: Vec<HybridCase>, system: &RocketSystem, bar: &ProgressBar) -> Vec<CaseRun> {
-    cases
-        .into_par_iter()
-        .map(|case| {
-            let result = fly_hybrid(&case, system)
-                .and_then(|f| estimate_shares(&f, system).map(|s| (f, s)))
-                .map_err(|e| error_chain(&e));
-            bar.inc(1);
-            CaseRun { case, result }
-        })
-        .collect()
-}
-
-fn error_chain(e: &dyn std::error::Error) -> String {
-    let mut s = e.to_string();
-    let mut src = e.source();
-    while let Some(x) = src {
-        let _ = write!(s, ": {x}");
-        src = x.source();
-    }
-    s
-}
+/// Most worker threads `--threads` may ask for.
+pub const MAX_THREADS: usize = 256;
 
 pub fn run(a: Args) -> CliResult<()> {
     let start = Instant::now();
     if let Some(n) = a.threads {
-        if n == 0 {
-            return Err(CliError::input("--threads", "must be at least 1"));
+        if n == 0 || n > MAX_THREADS {
+            return Err(CliError::input(
+                "--threads",
+                format!("{n} is out of range: must be in [1, {MAX_THREADS}]"),
+            ));
         }
     }
-    let k_cd = a.k_cd.unwrap_or(APPENDIX_A_K_CD);
-    if !(k_cd.is_finite() && k_cd > 0.0) {
-        return Err(CliError::input("--k-cd", format!("{k_cd} must be > 0")));
-    }
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(a.threads.unwrap_or(0))
-        .build()
-        .map_err(|e| CliError::input("--threads", e.to_string()))?;
-    let system = paper_system(&Products::Paper)?;
     let masses = if a.gross_mass.is_empty() {
         GROSS_MASSES_KG.to_vec()
     } else {
-        a.gross_mass.clone()
+        a.gross_mass
+            .iter()
+            .map(|t| parse_quantity("--gross-mass", t, Dim::Mass))
+            .collect::<Result<Vec<_>, _>>()?
     };
     let ofs = if a.of.is_empty() {
         GROSS_OFS.to_vec()
     } else {
         a.of.clone()
     };
-    for &m in &masses {
-        if !(m.is_finite() && m > 0.0) {
-            return Err(CliError::input(
-                "--gross-mass",
-                format!("{m} kg must be > 0"),
-            ));
+    let campaign = Campaign::grid(&masses, &ofs, a.k_cd).map_err(|e| match e {
+        SimError::Input { field, message, .. } => {
+            CliError::input(format!("--{}", field.replace('_', "-")), message)
         }
-    }
-    for &of in &ofs {
-        if !(of.is_finite() && of > 0.0) {
-            return Err(CliError::input("--of", format!("{of} must be > 0")));
-        }
-    }
-    for (field, list) in [("--gross-mass", &masses), ("--of", &ofs)] {
-        for (i, v) in list.iter().enumerate() {
-            if list[..i].contains(v) {
-                return Err(CliError::input(field, format!("{v} is given twice")));
-            }
-        }
-    }
-    let cases = campaign_cases(&masses, &ofs, k_cd);
-    let hash = campaign_hash(&cases);
-    let bar = ProgressBar::new(cases.len() as u64 + 2);
+        other => other.into(),
+    })?;
+    let k_cd = campaign.cases.first().map_or(APPENDIX_A_K_CD, |c| c.k_cd);
+    // The destination is checked before the campaign spends its time, and cleared of an earlier
+    // run's files (only what this command writes).
+    output::prepare_dir(&a.out)?;
+    output::clear_owned(&a.out, &OWNED)?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(a.threads.unwrap_or(0))
+        .build()
+        .map_err(|e| CliError::input("--threads", e.to_string()))?;
+    let hash = campaign.sha256();
+    let bar = ProgressBar::new(campaign.len() as u64);
     bar.set_style(
         ProgressStyle::with_template("{prefix} [{bar:40}] {pos}/{len} flights, {elapsed}")
             .unwrap_or_else(|_| ProgressStyle::default_bar())
             .progress_chars("=> "),
     );
     bar.set_prefix("hyflight paper");
-    let (runs, appendix) = pool.install(|| {
-        rayon::join(
-            || run_cases(cases, &system, &bar),
-            || {
-                [ControlLaw::A, ControlLaw::B].map(|law| {
-                    let r = fly_appendix_a(law, APPENDIX_A_K_CD, true).map_err(|e| error_chain(&e));
-                    bar.inc(1);
-                    (law, r)
-                })
-            },
-        )
-    });
+    let result = pool.install(|| campaign.run(&|| bar.inc(1)))?;
     bar.finish_and_clear();
     let flown = start.elapsed().as_secs_f64();
+    let runs = &result.runs;
+    let appendix = &result.appendix;
 
-    std::fs::create_dir_all(&a.out).map_err(|e| CliError::io(&a.out, e))?;
-    write_table1(&a.out.join("table1.csv"), &runs)?;
-    write_share(&a.out.join("share.csv"), &runs)?;
-    write_appendix_a(&a.out.join("appendix_a.csv"), &appendix)?;
+    output::write_csv_rows(&a.out.join("table1.csv"), &result.table1())?;
+    output::write_csv_rows(&a.out.join("share.csv"), &result.share())?;
+    output::write_csv_rows(&a.out.join("appendix_a.csv"), &result.appendix_a())?;
     let folder_failures = if a.no_flight_folders {
         0
     } else {
@@ -177,8 +121,11 @@ pub fn run(a: Args) -> CliResult<()> {
             runs.par_iter()
                 .map(|r| match &r.result {
                     Ok((f, s)) => {
-                        let dir = a.out.join("flights").join(&r.case.name);
-                        write_flight_folder(&dir, f, s).map_err(|e| {
+                        let dir = a
+                            .out
+                            .join("flights")
+                            .join(output::safe_file_stem(&r.case.name));
+                        write_flight_folder(&dir, f, s.as_ref()).map_err(|e| {
                             format!(
                                 "case {}: its flight folder was not written: {e}",
                                 r.case.name
@@ -195,7 +142,7 @@ pub fn run(a: Args) -> CliResult<()> {
             .inspect(|e| eprintln!("{e}"))
             .count()
     };
-    figures(&a.out, &runs, &appendix)?;
+    figures(&a.out, runs, appendix)?;
     let total = start.elapsed().as_secs_f64();
     let meta = serde_json::json!({
         "program": "hyflight",
@@ -212,23 +159,23 @@ pub fn run(a: Args) -> CliResult<()> {
             .map(|d| d.as_secs())
             .unwrap_or(0),
     });
-    let meta_path = a.out.join("metadata.json");
-    std::fs::write(&meta_path, serde_json::to_string_pretty(&meta)? + "\n")
-        .map_err(|e| CliError::io(&meta_path, e))?;
-    let report = report(&runs, &appendix, k_cd, &hash, total);
-    let report_path = a.out.join("report.md");
-    std::fs::write(&report_path, report).map_err(|e| CliError::io(&report_path, e))?;
+    output::write_text(
+        &a.out.join("metadata.json"),
+        &(serde_json::to_string_pretty(&meta)? + "\n"),
+    )?;
+    let report = report(runs, appendix, k_cd, &hash, total);
+    output::write_text(&a.out.join("report.md"), &report)?;
 
     let failed: Vec<&CaseRun> = runs.iter().filter(|r| r.result.is_err()).collect();
     for r in &failed {
         if let Err(e) = &r.result {
-            eprintln!("case {} failed: {e}", r.case.name);
+            eprintln!("case {} failed: {}", r.case.name, e.chain());
         }
     }
-    let app_failed = appendix.iter().filter(|(_, r)| r.is_err()).count();
-    for (law, r) in &appendix {
-        if let Err(e) = r {
-            eprintln!("Appendix A law ({}) failed: {e}", law_name(*law));
+    let app_failed = appendix.iter().filter(|r| r.result.is_err()).count();
+    for r in appendix {
+        if let Err(e) = &r.result {
+            eprintln!("Appendix A law ({}) failed: {}", law_name(r.law), e.chain());
         }
     }
     println!(
@@ -239,7 +186,7 @@ pub fn run(a: Args) -> CliResult<()> {
         pool.current_num_threads(),
         a.out.display()
     );
-    print_summary(&runs);
+    print_summary(runs);
     if !failed.is_empty() || app_failed > 0 || folder_failures > 0 {
         return Err(CliError::CasesFailed {
             failed: failed.len() + app_failed + folder_failures,
@@ -249,216 +196,12 @@ pub fn run(a: Args) -> CliResult<()> {
     Ok(())
 }
 
-fn law_name(law: ControlLaw) -> &'static str {
-    match law {
-        ControlLaw::A => "a",
-        ControlLaw::B => "b",
-    }
-}
-
-fn campaign_hash(cases: &[HybridCase]) -> String {
-    let text = format!("{cases:?}");
-    Sha256::digest(text.as_bytes())
-        .iter()
-        .map(|b| format!("{b:02x}"))
-        .collect()
-}
-
-/// A finite value, or nothing (an empty CSV cell): no NaN ever reaches a file.
-fn fin(v: f64) -> Option<f64> {
-    v.is_finite().then_some(v)
-}
-
-#[derive(serde::Serialize)]
-struct Table1Row<'a> {
-    gross_mass_kg: f64,
-    of: f64,
-    control: &'a str,
-    apogee_m: Option<f64>,
-    isp_avg_s: Option<f64>,
-    burn_time_s: Option<f64>,
-    swirl_min: Option<f64>,
-    swirl_max: Option<f64>,
-    of_min: Option<f64>,
-    of_max: Option<f64>,
-    cstar_eff_weighted: Option<f64>,
-    throat_area_growth_final: Option<f64>,
-    throat_area_growth_weighted: Option<f64>,
-    throttle_min: Option<f64>,
-    constant_swirl: Option<f64>,
-    surface_reached_s: Option<f64>,
-    singular_arc_start_s: Option<f64>,
-    residual_oxidizer_fraction: Option<f64>,
-    residual_fuel_fraction: Option<f64>,
-    error: String,
-}
-
-fn csv_writer(path: &Path) -> CliResult<csv::Writer<std::fs::File>> {
-    csv::Writer::from_path(path).map_err(|source| CliError::Csv {
-        path: path.to_path_buf(),
-        source,
-    })
-}
-
-fn csv_err(path: &Path) -> impl Fn(csv::Error) -> CliError + '_ {
-    move |source| CliError::Csv {
-        path: path.to_path_buf(),
-        source,
-    }
-}
-
-fn write_table1(path: &Path, runs: &[CaseRun]) -> CliResult<()> {
-    let mut w = csv_writer(path)?;
-    for r in runs {
-        let c = &r.case;
-        let mut row = Table1Row {
-            gross_mass_kg: c.sizing.gross_mass_kg,
-            of: c.sizing.of_ratio,
-            control: c.control.name(),
-            apogee_m: None,
-            isp_avg_s: None,
-            burn_time_s: None,
-            swirl_min: None,
-            swirl_max: None,
-            of_min: None,
-            of_max: None,
-            cstar_eff_weighted: None,
-            throat_area_growth_final: None,
-            throat_area_growth_weighted: None,
-            throttle_min: None,
-            constant_swirl: None,
-            surface_reached_s: None,
-            singular_arc_start_s: None,
-            residual_oxidizer_fraction: None,
-            residual_fuel_fraction: None,
-            error: String::new(),
-        };
-        match &r.result {
-            Ok((f, _)) => {
-                let m = &f.metrics;
-                row.apogee_m = fin(m.apogee_m);
-                row.isp_avg_s = fin(m.isp_avg_s);
-                row.burn_time_s = fin(m.burn_time_s);
-                row.swirl_min = fin(m.swirl_min);
-                row.swirl_max = fin(m.swirl_max);
-                row.of_min = fin(m.of_min);
-                row.of_max = fin(m.of_max);
-                row.cstar_eff_weighted = fin(m.cstar_eff_weighted);
-                row.throat_area_growth_final = fin(m.throat_area_growth_final);
-                row.throat_area_growth_weighted = fin(m.throat_area_growth_weighted);
-                row.throttle_min = fin(m.throttle_min);
-                row.constant_swirl = m.constant_swirl.and_then(fin);
-                row.surface_reached_s = m.surface_reached_s.and_then(fin);
-                row.singular_arc_start_s = m.singular_arc_start_s.and_then(fin);
-                row.residual_oxidizer_fraction = fin(m.residual_oxidizer_fraction);
-                row.residual_fuel_fraction = fin(m.residual_fuel_fraction);
-            }
-            Err(e) => row.error = e.clone(),
-        }
-        w.serialize(row).map_err(csv_err(path))?;
-    }
-    w.flush().map_err(|e| CliError::io(path, e))
-}
-
-#[derive(serde::Serialize)]
-struct ShareRow<'a> {
-    gross_mass_kg: f64,
-    of: f64,
-    control: &'a str,
-    isp_ideal_s: Option<f64>,
-    isp_cstar_only_s: Option<f64>,
-    isp_erosion_only_s: Option<f64>,
-    isp_flight_s: Option<f64>,
-    isp_eq36_s: Option<f64>,
-    loss_cstar_s: Option<f64>,
-    loss_erosion_s: Option<f64>,
-    error: String,
-}
-
-fn write_share(path: &Path, runs: &[CaseRun]) -> CliResult<()> {
-    let mut w = csv_writer(path)?;
-    for r in runs {
-        let c = &r.case;
-        let (s, error) = match &r.result {
-            Ok((_, s)) => (Some(*s), String::new()),
-            Err(e) => (None, e.clone()),
-        };
-        let g = |f: fn(&IspShares) -> f64| s.as_ref().and_then(|s| fin(f(s)));
-        w.serialize(ShareRow {
-            gross_mass_kg: c.sizing.gross_mass_kg,
-            of: c.sizing.of_ratio,
-            control: c.control.name(),
-            isp_ideal_s: g(|s| s.isp_ideal_s),
-            isp_cstar_only_s: g(|s| s.isp_cstar_only_s),
-            isp_erosion_only_s: g(|s| s.isp_erosion_only_s),
-            isp_flight_s: g(|s| s.isp_flight_s),
-            isp_eq36_s: g(|s| s.isp_eq36_s),
-            loss_cstar_s: g(|s| s.loss_cstar_s),
-            loss_erosion_s: g(|s| s.loss_erosion_s),
-            error,
-        })
-        .map_err(csv_err(path))?;
-    }
-    w.flush().map_err(|e| CliError::io(path, e))
-}
-
-type AppendixRuns = [(ControlLaw, Result<FlightOutcome, String>); 2];
-
-#[derive(serde::Serialize)]
-struct AppendixRow {
-    law: &'static str,
-    apogee_m: Option<f64>,
-    cd_scale: f64,
-    paper_apogee_m: f64,
-    burn_time_s: Option<f64>,
-    surface_reached_s: Option<f64>,
-    singular_arc_start_s: Option<f64>,
-    min_throttle_ratio: Option<f64>,
-    error: String,
-}
-
-fn write_appendix_a(path: &Path, appendix: &AppendixRuns) -> CliResult<()> {
-    let mut w = csv_writer(path)?;
-    for (law, r) in appendix {
-        let paper = match law {
-            ControlLaw::A => PAPER_APOGEE_LAW_A_M,
-            ControlLaw::B => PAPER_APOGEE_LAW_B_M,
-        };
-        let mut row = AppendixRow {
-            law: law_name(*law),
-            apogee_m: None,
-            cd_scale: APPENDIX_A_K_CD,
-            paper_apogee_m: paper,
-            burn_time_s: None,
-            surface_reached_s: None,
-            singular_arc_start_s: None,
-            min_throttle_ratio: None,
-            error: String::new(),
-        };
-        match r {
-            Ok(o) => {
-                let s = &o.summary;
-                row.apogee_m = fin(s.apogee_m);
-                row.burn_time_s = fin(s.burn_time_s);
-                row.surface_reached_s = s.surface_reached_s.and_then(fin);
-                row.singular_arc_start_s = s.singular_arc_start_s.and_then(fin);
-                row.min_throttle_ratio = fin(s.min_throttle_ratio);
-            }
-            Err(e) => row.error = e.clone(),
-        }
-        w.serialize(row).map_err(csv_err(path))?;
-    }
-    w.flush().map_err(|e| CliError::io(path, e))
-}
-
-/// `trajectory.csv` (the flight samples with the motor channels joined on, as `hyflight simulate`
-/// writes them, NaN-guarded) and `summary.json`.
-fn write_flight_folder(dir: &Path, f: &HybridFlight, shares: &IspShares) -> CliResult<()> {
-    let samples = &f.outcome.record.samples;
-    let joined = crate::cmd_flight::join_motor_log(samples, &f.log, f.case.config.dt_s)?;
-    let (header, rows) = crate::cmd_flight::trajectory_table(samples, Some(&joined))?;
+/// `trajectory.csv` (the flight samples with the motor's channels, as `hyflight simulate` writes
+/// them, checked finite) and `summary.json`.
+fn write_flight_folder(dir: &Path, f: &HybridFlight, shares: Option<&IspShares>) -> CliResult<()> {
+    let trajectory = Trajectory::from_record(&f.outcome.record)?;
     std::fs::create_dir_all(dir).map_err(|e| CliError::io(dir, e))?;
-    crate::cmd_flight::write_table(&dir.join("trajectory.csv"), &header, &rows)?;
+    output::write_atomic(&dir.join("trajectory.csv"), |w| trajectory.write_csv(w))?;
     let summary = serde_json::json!({
         "case": f.case.name,
         "gross_mass_kg": f.case.sizing.gross_mass_kg,
@@ -469,15 +212,17 @@ fn write_flight_folder(dir: &Path, f: &HybridFlight, shares: &IspShares) -> CliR
         "sizing": f.sized,
         "flight": f.outcome.summary,
     });
-    let path = dir.join("summary.json");
-    std::fs::write(&path, serde_json::to_string_pretty(&summary)? + "\n")
-        .map_err(|e| CliError::io(&path, e))
+    output::write_text(
+        &dir.join("summary.json"),
+        &(serde_json::to_string_pretty(&summary)? + "\n"),
+    )?;
+    Ok(())
 }
 
 // ---------------------------------------------------------------------------------------------
 // Lookups over the runs
 
-fn find(runs: &[CaseRun], m: f64, of: f64, c: Control) -> Option<&(HybridFlight, IspShares)> {
+fn find(runs: &[CaseRun], m: f64, of: f64, c: OfControl) -> Option<(&HybridFlight, &IspShares)> {
     runs.iter()
         .find(|r| {
             r.case.sizing.gross_mass_kg == m
@@ -485,6 +230,7 @@ fn find(runs: &[CaseRun], m: f64, of: f64, c: Control) -> Option<&(HybridFlight,
                 && r.case.control == c
         })
         .and_then(|r| r.result.as_ref().ok())
+        .and_then(|(f, s)| s.as_ref().map(|s| (f, s)))
 }
 
 /// The gross masses of the runs, in run order, each once.
@@ -512,7 +258,7 @@ fn flown_ofs(runs: &[CaseRun]) -> Vec<f64> {
 fn series_vs_of(
     runs: &[CaseRun],
     m: f64,
-    c: Control,
+    c: OfControl,
     f: impl Fn(&HybridFlight, &IspShares) -> f64,
 ) -> Vec<(f64, f64)> {
     flown_ofs(runs)
@@ -521,19 +267,19 @@ fn series_vs_of(
         .collect()
 }
 
-fn label(m: f64, c: Control) -> String {
+fn label(m: f64, c: OfControl) -> String {
     format!("{m:.0} kg, {}", c.name())
 }
 
 // ---------------------------------------------------------------------------------------------
 // Figures
 
-fn figures(out: &Path, runs: &[CaseRun], appendix: &AppendixRuns) -> CliResult<()> {
+fn figures(out: &Path, runs: &[CaseRun], appendix: &[AppendixRun]) -> CliResult<()> {
     let dir = out.join("figures");
     let per_scale = |title: &str, y: &str, f: &dyn Fn(&HybridFlight, &IspShares) -> f64| {
         let mut p = Panel::new(title, "gross O/F [-]", y);
         for &m in &flown_masses(runs) {
-            for &c in &CONTROLS {
+            for &c in &hyflight_sim::campaign::CONTROLS {
                 p.series
                     .push(Series::new(label(m, c), series_vs_of(runs, m, c, f)));
             }
@@ -572,18 +318,22 @@ fn figures(out: &Path, runs: &[CaseRun], appendix: &AppendixRuns) -> CliResult<(
     )?;
     // Figs. 10-11: time traces of the 2100 kg, O/F 1.9 pair (the paper's), or else of the first
     // rocket flown.
-    let (pm, pof) = if find(runs, 2100.0, 1.9, Control::Controlled).is_some() {
+    let (pm, pof) = if find(runs, 2100.0, 1.9, OfControl::Controlled).is_some() {
         (2100.0, 1.9)
     } else {
         runs.first().map_or((2100.0, 1.9), |r| {
             (r.case.sizing.gross_mass_kg, r.case.sizing.of_ratio)
         })
     };
-    let pair: Vec<(Control, &HybridFlight)> = CONTROLS
+    let pair: Vec<(OfControl, &HybridFlight)> = hyflight_sim::campaign::CONTROLS
         .iter()
         .filter_map(|&c| find(runs, pm, pof, c).map(|(f, _)| (c, f)))
         .collect();
-    let trace = |title: &str, y: &str, f: &dyn Fn(&hyflight_flight::record::Sample) -> f64| {
+    let trace = |title: &str,
+                 y: &str,
+                 f: &dyn Fn(
+        &hyflight_flight::record::Sample<hyflight_flight::hybrid::MotorSample>,
+    ) -> f64| {
         let mut p = Panel::new(title, "time [s]", y);
         for (c, fl) in &pair {
             p.series.push(Series::new(
@@ -615,7 +365,7 @@ fn figures(out: &Path, runs: &[CaseRun], appendix: &AppendixRuns) -> CliResult<(
         for (c, fl) in &pair {
             p.series.push(Series::new(
                 c.name(),
-                fl.log.iter().map(|s| (s.t_s, f(s))).collect(),
+                fl.motor_log().map(|s| (s.t_s, f(s))).collect(),
             ));
         }
         p
@@ -651,7 +401,7 @@ fn figures(out: &Path, runs: &[CaseRun], appendix: &AppendixRuns) -> CliResult<(
         "gross mass [kg]",
         "Isp gain [s]",
     );
-    for &c in &CONTROLS {
+    for &c in &hyflight_sim::campaign::CONTROLS {
         let pts = |f: &dyn Fn(&IspShares) -> f64| -> Vec<(f64, f64)> {
             flown_masses(runs)
                 .iter()
@@ -709,8 +459,9 @@ fn figures(out: &Path, runs: &[CaseRun], appendix: &AppendixRuns) -> CliResult<(
     let mut thr = Panel::new("throttle ratio", "time [s]", "mdot/mdot_max [-]");
     let mut sw = Panel::new("switching function f(x)", "time [s]", "f [-]");
     let mut alt = Panel::new("altitude", "time [s]", "altitude [km]");
-    for (law, r) in appendix {
-        if let Ok(o) = r {
+    for ar in appendix {
+        let law = &ar.law;
+        if let Ok(o) = &ar.result {
             let powered: Vec<_> = o
                 .record
                 .samples
@@ -752,7 +503,7 @@ fn best_isp(runs: &[CaseRun], m: f64) -> Option<f64> {
 fn best_by(runs: &[CaseRun], m: f64, key: impl Fn(&HybridFlight) -> f64) -> Option<f64> {
     flown_ofs(runs)
         .iter()
-        .filter_map(|&of| find(runs, m, of, Control::Controlled).map(|(f, _)| (of, key(f))))
+        .filter_map(|&of| find(runs, m, of, OfControl::Controlled).map(|(f, _)| (of, key(f))))
         .max_by(|a, b| a.1.total_cmp(&b.1))
         .map(|(of, _)| of)
 }
@@ -769,8 +520,8 @@ struct Gain {
 
 fn gain_at_best(runs: &[CaseRun], m: f64) -> Option<Gain> {
     let of = best_isp(runs, m)?;
-    let (_, c) = find(runs, m, of, Control::Controlled)?;
-    let (_, u) = find(runs, m, of, Control::Uncontrolled)?;
+    let (_, c) = find(runs, m, of, OfControl::Controlled)?;
+    let (_, u) = find(runs, m, of, OfControl::Uncontrolled)?;
     Some(Gain {
         of,
         total_s: c.isp_flight_s - u.isp_flight_s,
@@ -842,7 +593,7 @@ fn signed_range_str(v: &[f64], digits: usize) -> String {
 
 fn report(
     runs: &[CaseRun],
-    appendix: &AppendixRuns,
+    appendix: &[AppendixRun],
     k_cd: f64,
     hash: &str,
     seconds: f64,
@@ -868,13 +619,13 @@ fn report(
     let _ = writeln!(
         r,
         "- **Drag model**: the paper's (Akiba et al.) was not recovered; the M-V-heritage C_D(Mach) \
-         table of MODEL.md §8 scaled by k_CD = {k_cd:.6} ({}). It sets every apogee below.\n\
+         table of docs/model.md §8 scaled by k_CD = {k_cd:.6} ({}). It sets every apogee below.\n\
          - **Wax density**: 900 kg/m³ (not given in the paper). It cancels out of the vehicle \
          diameter but sets the grain length and the L*.\n\
          - **Erosion constants**: H2O and CO2 graphite rates are candidate values \
          (docs/erosion-constants.md), not verified against Chelliah et al. (1996); at 3000 K the H2O \
          reaction is diffusion-limited, so the film/diffusion model sets the magnitude.\n\
-         - **Sizing**: with MODEL.md's constants the 2100 kg, O/F 1.9 rocket is 673 mm in diameter \
+         - **Sizing**: with docs/model.md's constants the 2100 kg, O/F 1.9 rocket is 673 mm in diameter \
          (paper: 656 mm for Appendix A's rocket) and the aspect ratios are 5.7–8.3 (paper 6.2–9.1); \
          see crates/flight/docs/sizing_vs_paper.md.\n",
         if k_cd == APPENDIX_A_K_CD {
@@ -890,7 +641,8 @@ fn report(
         "| law | paper apogee | hyflight apogee | surface reached | singular arc from |"
     );
     let _ = writeln!(r, "|---|---|---|---|---|");
-    for (law, res) in appendix {
+    for ar in appendix {
+        let (law, res) = (&ar.law, &ar.result);
         let paper = match law {
             ControlLaw::A => "310.1 km (surface at 7.75 s)",
             ControlLaw::B => "339.7 km (fitted; on surface from 13.88 s)",
@@ -915,7 +667,10 @@ fn report(
         }
     }
 
-    let _ = writeln!(r, "\n## Controlled against uncontrolled (MODEL.md §13)\n");
+    let _ = writeln!(
+        r,
+        "\n## Controlled against uncontrolled (docs/model.md §13)\n"
+    );
     let mut isp_gain = Vec::new();
     let mut apo_gain = Vec::new();
     let mut wins = 0;
@@ -923,8 +678,8 @@ fn report(
     for &m in &flown_masses(runs) {
         for &of in &flown_ofs(runs) {
             if let (Some((c, _)), Some((u, _))) = (
-                find(runs, m, of, Control::Controlled),
-                find(runs, m, of, Control::Uncontrolled),
+                find(runs, m, of, OfControl::Controlled),
+                find(runs, m, of, OfControl::Uncontrolled),
             ) {
                 pairs += 1;
                 let gi = pct(c.metrics.isp_avg_s, u.metrics.isp_avg_s);
@@ -974,8 +729,8 @@ fn report(
     let _ = writeln!(r, "\n## 2100 kg, O/F 1.9 (Figs. 10–11)\n");
     let _ = writeln!(r, "| quantity | paper | hyflight |");
     let _ = writeln!(r, "|---|---|---|");
-    let c = find(runs, 2100.0, 1.9, Control::Controlled).map(|x| &x.0);
-    let u = find(runs, 2100.0, 1.9, Control::Uncontrolled).map(|x| &x.0);
+    let c = find(runs, 2100.0, 1.9, OfControl::Controlled).map(|x| x.0);
+    let u = find(runs, 2100.0, 1.9, OfControl::Uncontrolled).map(|x| x.0);
     let row = |r: &mut String, what: &str, paper: &str, v: Option<String>| {
         let _ = writeln!(
             r,
@@ -1071,7 +826,7 @@ fn report(
     let growth = |m: f64| -> Vec<f64> {
         flown_ofs(runs)
             .iter()
-            .filter_map(|&of| find(runs, m, of, Control::Controlled))
+            .filter_map(|&of| find(runs, m, of, OfControl::Controlled))
             .map(|(f, _)| 100.0 * f.metrics.throat_area_growth_final)
             .collect()
     };
@@ -1087,7 +842,7 @@ fn report(
     );
     let at =
         |m: f64, of: f64, key: &dyn Fn(&HybridFlight) -> f64, unit: &str, div: f64| -> String {
-            find(runs, m, of, Control::Controlled)
+            find(runs, m, of, OfControl::Controlled)
                 .map_or("n/a".into(), |(f, _)| format!("{:.1} {unit}", key(f) / div))
         };
     let _ = writeln!(
@@ -1148,38 +903,38 @@ fn report(
         "| … from throat erosion | 0.298 / 0.121 / 0.0551 s | {} s |",
         three(&|x| x.erosion_s, 3)
     );
-    let loss_frac = |c: Control, f: &dyn Fn(&IspShares) -> f64| -> Vec<f64> {
+    let loss_frac = |c: OfControl, f: &dyn Fn(&IspShares) -> f64| -> Vec<f64> {
         runs.iter()
             .filter(|x| x.case.control == c)
-            .filter_map(|x| x.result.as_ref().ok())
-            .map(|(_, s)| 100.0 * f(s) / s.isp_ideal_s)
+            .filter_map(|x| x.result.as_ref().ok().and_then(|(_, s)| s.as_ref()))
+            .map(|s| 100.0 * f(s) / s.isp_ideal_s)
             .collect()
     };
     let _ = writeln!(r, "| c*-efficiency loss, controlled / uncontrolled | 16.1–16.4 % / 16.7–17.1 % | {} % / {} % |",
-        range_str(&loss_frac(Control::Controlled, &|s| s.loss_cstar_s), 1), range_str(&loss_frac(Control::Uncontrolled, &|s| s.loss_cstar_s), 1));
-    let by_mass = |m: f64, c: Control| -> Vec<f64> {
+        range_str(&loss_frac(OfControl::Controlled, &|s| s.loss_cstar_s), 1), range_str(&loss_frac(OfControl::Uncontrolled, &|s| s.loss_cstar_s), 1));
+    let by_mass = |m: f64, c: OfControl| -> Vec<f64> {
         runs.iter()
             .filter(|x| x.case.control == c && x.case.sizing.gross_mass_kg == m)
-            .filter_map(|x| x.result.as_ref().ok())
-            .map(|(_, s)| 100.0 * s.loss_erosion_s / s.isp_ideal_s)
+            .filter_map(|x| x.result.as_ref().ok().and_then(|(_, s)| s.as_ref()))
+            .map(|s| 100.0 * s.loss_erosion_s / s.isp_ideal_s)
             .collect()
     };
     let _ = writeln!(
         r,
         "| erosion loss, 233 kg (controlled / uncontrolled) | 1.43 % / 1.56 % | {} % / {} % |",
-        range_str(&by_mass(233.0, Control::Controlled), 2),
-        range_str(&by_mass(233.0, Control::Uncontrolled), 2)
+        range_str(&by_mass(233.0, OfControl::Controlled), 2),
+        range_str(&by_mass(233.0, OfControl::Uncontrolled), 2)
     );
     let _ = writeln!(
         r,
         "| erosion loss, 2100 kg (controlled / uncontrolled) | 0.39 % / 0.41 % | {} % / {} % |",
-        range_str(&by_mass(2100.0, Control::Controlled), 2),
-        range_str(&by_mass(2100.0, Control::Uncontrolled), 2)
+        range_str(&by_mass(2100.0, OfControl::Controlled), 2),
+        range_str(&by_mass(2100.0, OfControl::Uncontrolled), 2)
     );
     let eq36: Vec<f64> = runs
         .iter()
-        .filter_map(|x| x.result.as_ref().ok())
-        .map(|(_, s)| (s.isp_eq36_s - s.isp_flight_s).abs())
+        .filter_map(|x| x.result.as_ref().ok().and_then(|(_, s)| s.as_ref()))
+        .map(|s| (s.isp_eq36_s - s.isp_flight_s).abs())
         .collect();
     let _ = writeln!(
         r,
@@ -1197,7 +952,7 @@ fn report(
         "Absolute apogees depend on the substitute drag model (fitted on a constant-Isp rocket of the \
          2100 kg scale and used for all three sizes, so the smaller rockets, whose apogees are the \
          most drag-sensitive, land farthest from the paper) and on the sizing's larger diameter. \
-         Averaged Isp is compared above at the three points the paper prints; MODEL.md §13 \
+         Averaged Isp is compared above at the three points the paper prints; docs/model.md §13 \
          expects a faithful implementation of its spec to land above the paper's, and the larger \
          erosion pulls the small rocket down. The tight checks are the mass-flow-weighted c* efficiency and \
          the uncontrolled rocket's constant Sg; the latter also depends on the throttle history \
@@ -1215,34 +970,4 @@ fn report(
         }
     }
     r
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// A batch keeps the cases that worked: a case that cannot be sized fails alone, with its reason.
-    #[test]
-    fn failed_case_does_not_sink_the_batch() {
-        let system = paper_system(&Products::Paper).unwrap();
-        let good = HybridCase::paper(233.0, 1.9, Control::Controlled, APPENDIX_A_K_CD);
-        let mut bad = HybridCase::paper(233.0, 1.9, Control::Controlled, APPENDIX_A_K_CD);
-        bad.sizing.gross_mass_kg = -5.0;
-        bad.name = "negative_mass".into();
-        let runs = run_cases(vec![good, bad], &system, &ProgressBar::hidden());
-        assert_eq!(runs.len(), 2);
-        let (f, s) = runs[0].result.as_ref().expect("the good case flies");
-        assert!(f.metrics.apogee_m > 1e5 && s.isp_flight_s > 150.0);
-        let e = runs[1].result.as_ref().unwrap_err();
-        assert!(e.contains("gross") && e.contains("-5"), "{e}");
-    }
-
-    #[test]
-    fn campaign_is_the_papers_36_flights_in_table_order() {
-        let cases = campaign_cases(&GROSS_MASSES_KG, &GROSS_OFS, APPENDIX_A_K_CD);
-        assert_eq!(cases.len(), 36);
-        assert_eq!(cases[0].name, "2100kg_of1.6_controlled");
-        assert_eq!(cases[1].control, Control::Uncontrolled);
-        assert_eq!(cases[35].name, "233kg_of2.1_uncontrolled");
-    }
 }

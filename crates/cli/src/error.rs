@@ -14,6 +14,8 @@ pub enum CliError {
     Motor(#[from] hyflight_motor::MotorError),
     #[error(transparent)]
     Flight(#[from] hyflight_flight::FlightError),
+    #[error(transparent)]
+    Sim(#[from] hyflight_sim::SimError),
     /// Reading or writing a file failed.
     #[error("{path}: {source}")]
     Io {

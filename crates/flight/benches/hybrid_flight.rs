@@ -13,28 +13,28 @@ use std::time::Duration;
 use criterion::{black_box, criterion_group, criterion_main, Criterion, SamplingMode};
 use hyflight_flight::cases::APPENDIX_A_K_CD;
 use hyflight_flight::hybrid::paper_system;
-use hyflight_flight::hybrid_flight::{fly_hybrid, Control, HybridCase};
+use hyflight_flight::hybrid_flight::{fly_hybrid, HybridCase, OfControl};
 use hyflight_flight::share::estimate_shares;
 use hyflight_thermo::Products;
 
 fn bench(c: &mut Criterion) {
     let system = paper_system(&Products::Paper).expect("paper thermochemistry");
-    let controlled = HybridCase::paper(2100.0, 1.9, Control::Controlled, APPENDIX_A_K_CD);
+    let controlled = HybridCase::paper(2100.0, 1.9, OfControl::Controlled, APPENDIX_A_K_CD);
     let searched = fly_hybrid(
-        &HybridCase::paper(2100.0, 1.9, Control::Uncontrolled, APPENDIX_A_K_CD),
+        &HybridCase::paper(2100.0, 1.9, OfControl::Uncontrolled, APPENDIX_A_K_CD),
         &system,
     )
     .expect("uncontrolled flight");
     let sg = searched.metrics.constant_swirl.expect("constant Sg");
     let uncontrolled = HybridCase {
         constant_swirl: Some(sg),
-        ..HybridCase::paper(2100.0, 1.9, Control::Uncontrolled, APPENDIX_A_K_CD)
+        ..HybridCase::paper(2100.0, 1.9, OfControl::Uncontrolled, APPENDIX_A_K_CD)
     };
     let flown = fly_hybrid(&controlled, &system).expect("controlled flight");
     eprintln!(
         "uncontrolled constant Sg {sg:.6} ({} search flights); controlled flight {} powered steps",
         searched.metrics.flights_flown,
-        flown.log.len()
+        flown.powered_steps()
     );
 
     let mut g = c.benchmark_group("hybrid_flight_2100kg_of19");

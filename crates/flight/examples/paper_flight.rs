@@ -3,7 +3,7 @@
 
 use hyflight_flight::cases::APPENDIX_A_K_CD;
 use hyflight_flight::hybrid::paper_system;
-use hyflight_flight::hybrid_flight::{fly_hybrid, Control, HybridCase};
+use hyflight_flight::hybrid_flight::{fly_hybrid, HybridCase, OfControl};
 use hyflight_thermo::Products;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -11,8 +11,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let m: f64 = args.get(1).map_or(Ok(2100.0), |s| s.parse())?;
     let of: f64 = args.get(2).map_or(Ok(1.9), |s| s.parse())?;
     let control = match args.get(3).map(String::as_str) {
-        Some("uncontrolled") => Control::Uncontrolled,
-        _ => Control::Controlled,
+        Some("uncontrolled") => OfControl::Uncontrolled,
+        _ => OfControl::Controlled,
     };
     let system = paper_system(&Products::Paper)?;
     let case = HybridCase::paper(m, of, control, APPENDIX_A_K_CD);
@@ -22,7 +22,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!(
         "elapsed {:.3} s, {} powered steps",
         t0.elapsed().as_secs_f64(),
-        flight.log.len()
+        flight.powered_steps()
     );
     let t1 = std::time::Instant::now();
     let shares = hyflight_flight::share::estimate_shares(&flight, &system)?;

@@ -71,10 +71,38 @@ impl EngineEvaluation for EngineOutput {
     }
 }
 
+/// An engine's own per-step channels, recorded with the flight state of the step they belong
+/// to (one per powered row of the flight record): chamber pressure, O/F, swirl number, … for the
+/// hybrid motor; nothing for the simple engines.
+pub trait EngineChannels: Clone + std::fmt::Debug {
+    /// Column names, in the order of [`EngineChannels::values`], with the SI unit in the name
+    /// where it is not obvious (`pc_pa`, `mdot_o_kg_s`).
+    const COLUMNS: &'static [&'static str];
+
+    /// The values of [`EngineChannels::COLUMNS`], in SI units.
+    fn values(&self) -> Vec<f64>;
+}
+
+/// No channels (engines whose whole output is in [`EngineOutput`]).
+impl EngineChannels for () {
+    const COLUMNS: &'static [&'static str] = &[];
+
+    fn values(&self) -> Vec<f64> {
+        Vec::new()
+    }
+}
+
 /// A propulsion system the flight loop can fly (evaluate, then commit).
 pub trait Engine {
     /// Everything the engine computed in `evaluate` and needs in `commit`.
     type Evaluation: EngineEvaluation;
+
+    /// The engine's per-step channels recorded with each powered flight sample.
+    type Sample: EngineChannels;
+
+    /// The channels of the step evaluated as `evaluation` (called before `commit`, so the
+    /// engine's state is the step's start).
+    fn sample(&self, q: &EngineQuery, evaluation: &Self::Evaluation) -> Self::Sample;
 
     /// Admissible total flow at this state and ambient pressure.
     fn flow_range(&self, q: &EngineQuery) -> FlightResult<FlowRange>;
@@ -253,6 +281,9 @@ impl ConstantIspEngine {
 
 impl Engine for ConstantIspEngine {
     type Evaluation = EngineOutput;
+    type Sample = ();
+
+    fn sample(&self, _q: &EngineQuery, _evaluation: &EngineOutput) {}
 
     fn flow_range(&self, q: &EngineQuery) -> FlightResult<FlowRange> {
         Ok(FlowRange {
@@ -388,6 +419,9 @@ impl ThrustCurveEngine {
 
 impl Engine for ThrustCurveEngine {
     type Evaluation = ThrustCurveEvaluation;
+    type Sample = ();
+
+    fn sample(&self, _q: &EngineQuery, _evaluation: &ThrustCurveEvaluation) {}
 
     fn flow_range(&self, q: &EngineQuery) -> FlightResult<FlowRange> {
         let (f, _) = self.step_average(q.dt_s);

@@ -62,6 +62,18 @@ impl FlightConfig {
         positive("simulation.max_time", self.max_time_s)?;
         positive("simulation.gravity", self.g_m_s2)?;
         positive("control.delta", self.delta)?;
+        let steps = self.max_time_s / self.dt_s;
+        if steps > MAX_STEPS {
+            return Err(FlightError::OutOfRange {
+                field: "simulation.dt",
+                value: self.dt_s,
+                bound: format!(
+                    "must be >= simulation.max_time / {MAX_STEPS:e} = {:e} s (at most {MAX_STEPS:e} \
+                     steps a flight)",
+                    self.max_time_s / MAX_STEPS
+                ),
+            });
+        }
         if self.dt_s > self.max_time_s {
             return Err(FlightError::OutOfRange {
                 field: "simulation.dt",
@@ -81,12 +93,22 @@ pub struct Vehicle {
     pub drag: DragModel,
 }
 
-/// Everything a flight produces.
+/// Largest number of time steps a flight may take (max_time / dt): a bound on the work and the
+/// memory of one flight, checked before it starts.
+pub const MAX_STEPS: f64 = 2.0e7;
+
+/// A step longer than this is flown but flagged: the paper flies 10 ms, and 1 s already moves
+/// the apogee of a small rocket by a per cent.
+pub const COARSE_STEP_S: f64 = 0.1;
+
+/// Everything a flight produces; `S` is the engine's per-step channels.
 #[derive(Debug, Clone, PartialEq)]
-pub struct FlightOutcome {
-    pub record: FlightRecord,
+pub struct FlightOutcome<S = ()> {
+    pub record: FlightRecord<S>,
     pub events: FlightEvents,
     pub summary: FlightSummary,
+    /// Results are valid but deserve a look (a coarse time step, …).
+    pub warnings: Vec<String>,
 }
 
 /// Fly `vehicle` with `engine` from sea level at rest to apogee.
@@ -95,7 +117,7 @@ pub fn fly<E: Engine>(
     engine: &mut E,
     atmosphere: &StandardAtmosphere,
     config: &FlightConfig,
-) -> FlightResult<FlightOutcome> {
+) -> FlightResult<FlightOutcome<E::Sample>> {
     fly_with(vehicle, engine, atmosphere, config, &RK4)
 }
 
@@ -106,36 +128,113 @@ pub fn fly_with<E: Engine, const S: usize>(
     atmosphere: &StandardAtmosphere,
     config: &FlightConfig,
     tableau: &ButcherTableau<S>,
-) -> FlightResult<FlightOutcome> {
-    config.validate()?;
-    let m0 = positive("vehicle.liftoff_mass", vehicle.liftoff_mass_kg)?;
-    let prop = engine.propellant_remaining_kg();
-    if prop.is_nan() || prop >= m0 {
-        return Err(FlightError::OutOfRange {
-            field: "engine.propellant_mass",
-            value: prop,
-            bound: format!(
-                "must be < vehicle.liftoff_mass = {m0} kg (the final mass must stay > 0)"
-            ),
-        });
-    }
-    let g = config.g_m_s2;
-    let dt = config.dt_s;
-    let drag = &vehicle.drag;
-    let mut controller = ThrottleController::new(config.law, config.delta)?;
-    let mut tracker = EventTracker::new(config.delta);
-    let mut record = FlightRecord::with_capacity(if config.record {
-        (config.max_time_s.min(600.0) / dt) as usize + 8
-    } else {
-        0
-    });
-    let mut y = [0.0, 0.0, m0];
-    let mut lifted = false;
-    let mut isp_prev: Option<f64> = None;
-    let mut max_thrust_n: f64 = 0.0;
-    let mut n: u64 = 0;
+) -> FlightResult<FlightOutcome<E::Sample>> {
+    let mut run = FlightRun::new(vehicle, engine, atmosphere, config, tableau)?;
     loop {
-        let t = n as f64 * dt;
+        if let Some(outcome) = run.step()? {
+            return Ok(outcome);
+        }
+    }
+}
+
+/// The state of a flight in progress: one [`FlightRun::step`] per time step.
+struct FlightRun<'a, E: Engine, const S: usize> {
+    vehicle: &'a Vehicle,
+    engine: &'a mut E,
+    atmosphere: &'a StandardAtmosphere,
+    config: &'a FlightConfig,
+    tableau: &'a ButcherTableau<S>,
+    controller: ThrottleController,
+    tracker: EventTracker,
+    record: FlightRecord<E::Sample>,
+    warnings: Vec<String>,
+    /// [x, v, m].
+    y: [f64; 3],
+    lifted: bool,
+    /// Isp of the last powered step (f(x) of Eq. 29 uses it).
+    isp_prev: Option<f64>,
+    max_thrust_n: f64,
+    /// Index of the current step.
+    n: u64,
+}
+
+/// What the throttle law chose for a step, with the engine's evaluation of it.
+struct Throttled<V> {
+    evaluation: Option<V>,
+    out: EngineOutput,
+    range: Range,
+    branch: ControlBranch,
+    f: f64,
+}
+
+/// How a segment of a step ended.
+enum Segment {
+    /// The segment was flown to its end.
+    Flown,
+    /// Apogee inside the segment: the flight is over.
+    Apogee(StateEvent),
+}
+
+/// Whether the vehicle is still held on the pad: never lifted, at rest on the ground, and the
+/// net acceleration `accel_m_s2` does not push it up (thrust ≤ weight + drag).
+fn held_on_pad(lifted: bool, y: &[f64; 3], accel_m_s2: f64) -> bool {
+    !lifted && y[X] <= 0.0 && y[V] <= 0.0 && accel_m_s2 <= 0.0
+}
+
+impl<'a, E: Engine, const S: usize> FlightRun<'a, E, S> {
+    fn new(
+        vehicle: &'a Vehicle,
+        engine: &'a mut E,
+        atmosphere: &'a StandardAtmosphere,
+        config: &'a FlightConfig,
+        tableau: &'a ButcherTableau<S>,
+    ) -> FlightResult<Self> {
+        config.validate()?;
+        let m0 = positive("vehicle.liftoff_mass", vehicle.liftoff_mass_kg)?;
+        let prop = engine.propellant_remaining_kg();
+        if prop.is_nan() || prop >= m0 {
+            return Err(FlightError::OutOfRange {
+                field: "engine.propellant_mass",
+                value: prop,
+                bound: format!(
+                    "must be < vehicle.liftoff_mass = {m0} kg (the final mass must stay > 0)"
+                ),
+            });
+        }
+        let mut warnings = Vec::new();
+        if config.dt_s > COARSE_STEP_S {
+            warnings.push(format!(
+                "simulation.dt = {} s is coarse (the paper flies 0.01 s; above {COARSE_STEP_S} s \
+                 the thrust and drag held over a step distort the trajectory): check the result \
+                 against a finer step",
+                config.dt_s
+            ));
+        }
+        Ok(FlightRun {
+            vehicle,
+            engine,
+            atmosphere,
+            config,
+            tableau,
+            controller: ThrottleController::new(config.law, config.delta)?,
+            tracker: EventTracker::new(config.delta),
+            record: FlightRecord::default(),
+            warnings,
+            y: [0.0, 0.0, m0],
+            lifted: false,
+            isp_prev: None,
+            max_thrust_n: 0.0,
+            n: 0,
+        })
+    }
+
+    /// One time step: air, throttle, record, integrate (powered part, then coast), commit and
+    /// burn-out. `Some` once apogee is reached.
+    fn step(&mut self) -> FlightResult<Option<FlightOutcome<E::Sample>>> {
+        let config = self.config;
+        let (g, dt) = (config.g_m_s2, config.dt_s);
+        let t = self.n as f64 * dt;
+        let y = self.y;
         if t > config.max_time_s {
             return Err(FlightError::NoApogee {
                 max_time_s: config.max_time_s,
@@ -143,26 +242,8 @@ pub fn fly_with<E: Engine, const S: usize>(
                 velocity_m_s: y[V],
             });
         }
-        let powered = !engine.is_burned_out();
-        // Powered: the full atmosphere and all drag derivatives (ṁ_s needs D_x, D_xv; the engine
-        // needs the ambient pressure). Coasting: only ρ, a and D.
-        let (dd, rho, pa) = if powered {
-            let (atm, grad) = atmosphere.state_with_gradient(y[X])?;
-            (
-                drag.derivatives(&atm, &grad, y[V]),
-                atm.density_kg_m3,
-                atm.pressure_pa,
-            )
-        } else {
-            let (rho, a) = atmosphere.density_and_speed_of_sound(y[X])?;
-            let (drag_n, mach) = drag.drag_rho_a(rho, a, y[V]);
-            let dd = DragDerivatives {
-                drag_n,
-                mach,
-                ..DragDerivatives::default()
-            };
-            (dd, rho, 0.0)
-        };
+        let powered = !self.engine.is_burned_out();
+        let (dd, rho, pa) = self.air(powered)?;
         let q = EngineQuery {
             t_s: t,
             altitude_m: y[X],
@@ -171,99 +252,47 @@ pub fn fly_with<E: Engine, const S: usize>(
             ambient_pressure_pa: pa,
             dt_s: dt,
         };
-        let (evaluation, out, range, branch, f) = if powered {
-            let max = engine.max_flow(&q)?;
-            let isp_f = match isp_prev {
-                Some(i) => i,
-                None => engine.evaluate(&q, max)?.output().isp_s,
-            };
-            let f = switching_function(&dd, y[M], y[V], isp_f, g);
-            // ṁ_min only where the law needs it; an evaluation made to test ṁ_s ≥ ṁ_min is
-            // reused when ṁ_s is flown.
-            let mut min: Option<f64> = None;
-            let mut tried: Option<(f64, E::Evaluation)> = None;
-            let decision = controller.decide_lazy(
-                f,
-                max,
-                || {
-                    let m = engine.min_flow(&q)?;
-                    min = Some(m);
-                    Ok::<f64, FlightError>(m)
-                },
-                |m| {
-                    // A non-positive ṁ_s is below any ṁ_min (no engine evaluation at it).
-                    if m.is_nan() || m <= 0.0 {
-                        return Ok(false);
-                    }
-                    // Where the engine cannot run at ṁ_s (e.g. far below its limit), the
-                    // plain comparison with ṁ_min decides, as the law states it.
-                    match engine.evaluate(&q, m) {
-                        Ok(ev) => {
-                            let ok = engine.at_or_above_min(&q, m, &ev)?;
-                            tried = Some((m, ev));
-                            Ok(ok)
-                        }
-                        Err(_) => Ok(m >= engine.min_flow(&q)?),
-                    }
-                },
-                || singular_flow(&dd, y[M], y[V], g),
-            )?;
-            let ev = match tried {
-                Some((m, ev)) if m == decision.mdot_kg_s => ev,
-                _ => engine.evaluate(&q, decision.mdot_kg_s)?,
-            };
-            let out = ev.output();
-            check_output(t, &out)?;
-            let range = Range {
-                min_kg_s: min.map(|m| m.min(max)),
-                max_kg_s: max,
-            };
-            (Some(ev), out, range, decision.branch, f)
+        let th = if powered {
+            self.throttle(&q, &dd)?
         } else {
             // f is a throttle-law quantity: not evaluated (recorded as 0) once the engine is out.
-            let f = 0.0;
-            let range = Range {
-                min_kg_s: Some(0.0),
-                max_kg_s: 0.0,
-            };
-            (
-                None,
-                EngineOutput::default(),
-                range,
-                ControlBranch::Coast,
-                f,
-            )
+            Throttled {
+                evaluation: None,
+                out: EngineOutput::default(),
+                range: Range {
+                    min_kg_s: Some(0.0),
+                    max_kg_s: 0.0,
+                },
+                branch: ControlBranch::Coast,
+                f: 0.0,
+            }
         };
-        max_thrust_n = max_thrust_n.max(out.thrust_n);
+        let out = th.out;
+        self.max_thrust_n = self.max_thrust_n.max(out.thrust_n);
         let acting = Acting {
             thrust_n: out.thrust_n,
             mdot_kg_s: out.mdot_kg_s,
             isp_s: out.isp_s,
-            range,
-            f,
-            branch,
+            range: th.range,
+            f: th.f,
+            branch: th.branch,
         };
+        let channels = th.evaluation.as_ref().map(|ev| self.engine.sample(&q, ev));
         let net = (out.thrust_n - dd.drag_n) / y[M] - g;
-        let on_pad = !lifted && y[X] <= 0.0 && y[V] <= 0.0;
         if config.record {
-            let mut smp = sample(
-                t,
-                &y,
-                &acting,
-                Air {
-                    drag_n: dd.drag_n,
-                    mach: dd.mach,
-                    rho,
-                },
-                g,
-                SampleKind::Step,
-            );
-            if on_pad && net <= 0.0 {
+            let air = Air {
+                drag_n: dd.drag_n,
+                mach: dd.mach,
+                rho,
+            };
+            let mut smp = sample(t, &y, &acting, air, g, SampleKind::Step, channels.clone());
+            if held_on_pad(self.lifted, &y, net) {
                 smp.acceleration_m_s2 = 0.0;
             }
-            record.samples.push(smp);
+            self.record.samples.push(smp);
         }
-        tracker.observe_step(t, branch, f, lifted || net > 0.0);
+        self.tracker
+            .observe_step(t, th.branch, th.f, self.lifted || net > 0.0);
 
         // Integrate: powered part, then coast for the rest of the step (burn-out inside the step).
         let tau = if powered {
@@ -278,134 +307,285 @@ pub fn fly_with<E: Engine, const S: usize>(
             if h <= 1e-12 * dt {
                 continue;
             }
-            let eom = PointMassEom {
-                atmosphere,
-                drag,
-                g_m_s2: g,
-                thrust_n: thrust,
-                mdot_kg_s: mdot,
-            };
-            let mut rhs = |tt: f64, yy: &[f64; 3]| eom.rhs(tt, yy);
-            // First stage: from the drag already evaluated at the step start (when this segment
-            // starts there), else afresh.
-            let a0 = if ts == t {
-                [y[V], (thrust - dd.drag_n) / y[M] - g, -mdot]
-            } else {
-                rhs(ts, &y).map_err(|e| e.into_flight_error(ts, atmosphere))?
-            };
-            let y1 = if !lifted && y[X] <= 0.0 && y[V] <= 0.0 && a0[V] <= 0.0 {
-                [0.0, 0.0, y[M] - mdot * h]
-            } else {
-                if !lifted {
-                    lifted = true;
-                    tracker.liftoff(ts);
-                }
-                tableau
-                    .step_with_first_stage(&mut rhs, ts, &y, h, a0)
-                    .map_err(|e| e.into_flight_error(ts, atmosphere))?
-            };
-            if !y1.iter().all(|c| c.is_finite()) {
-                return Err(FlightError::NonFinite {
-                    t_s: ts + h,
-                    what: format!("state {y1:?}"),
-                });
+            let burning = k == 0 && powered;
+            let first_drag = if ts == t { Some(dd.drag_n) } else { None };
+            match self.segment(ts, h, thrust, mdot, first_drag, burning, &acting)? {
+                Segment::Apogee(apo) => return Ok(Some(self.finish(apo))),
+                Segment::Flown => {}
             }
-            if lifted && y[V] > 0.0 && y1[V] <= 0.0 {
-                let a1 = rhs(ts + h, &y1).map_err(|e| e.into_flight_error(ts + h, atmosphere))?;
-                let (s, x_apo) = apogee_in_step(h, y[X], y[V], a0[V], y1[X], y1[V], a1[V]);
-                let t_apo = ts + s;
-                let m_apo = y[M] - mdot * s;
-                if k == 0 && powered {
-                    // Apogee while still burning: account for the part burnt up to apogee.
-                    tracker.add_burn(thrust, mdot, s, t_apo);
-                }
-                let apo = StateEvent {
-                    t_s: t_apo,
-                    altitude_m: x_apo,
-                    velocity_m_s: 0.0,
-                    mass_kg: m_apo,
-                };
-                tracker.apogee(apo);
-                let (atm_a, grad_a) = atmosphere.state_with_gradient(x_apo)?;
-                let dd_a = drag.derivatives(&atm_a, &grad_a, 0.0);
-                if config.record {
-                    let acting_apo = Acting {
-                        thrust_n: thrust,
-                        mdot_kg_s: mdot,
-                        isp_s: 0.0,
-                        branch: if mdot > 0.0 {
-                            branch
-                        } else {
-                            ControlBranch::Coast
-                        },
-                        ..acting
-                    };
-                    let air = Air {
-                        drag_n: dd_a.drag_n,
-                        mach: 0.0,
-                        rho: atm_a.density_kg_m3,
-                    };
-                    let y_apo = [x_apo, 0.0, m_apo];
-                    record.samples.push(sample(
-                        t_apo,
-                        &y_apo,
-                        &acting_apo,
-                        air,
-                        g,
-                        SampleKind::Apogee,
-                    ));
-                }
-                let events = tracker.finish(t_apo);
-                let summary = summarize(&record, &events, n as usize + 1);
-                return Ok(FlightOutcome {
-                    record,
-                    events,
-                    summary,
-                });
-            }
-            y = y1;
             ts += h;
-            if k == 0 && powered {
+            if burning {
                 // End of the powered part of this step.
-                tracker.add_burn(thrust, mdot, h, ts);
-                y_end_of_burn = y;
+                self.tracker.add_burn(thrust, mdot, h, ts);
+                y_end_of_burn = self.y;
             }
         }
-        if let Some(ev) = evaluation {
-            engine.commit(&ev)?;
+        if let Some(ev) = th.evaluation {
+            self.engine.commit(&ev)?;
             if out.mdot_kg_s > 0.0 {
-                isp_prev = Some(out.isp_s);
+                self.isp_prev = Some(out.isp_s);
             }
-            if engine.is_burned_out() {
-                if !lifted {
-                    return Err(FlightError::NoLiftOff {
-                        thrust_n: max_thrust_n,
-                        weight_n: m0 * g,
-                    });
-                }
-                let t_b = t + tau;
-                let burn = y_end_of_burn;
-                tracker.burnout(StateEvent {
-                    t_s: t_b,
-                    altitude_m: burn[X],
-                    velocity_m_s: burn[V],
-                    mass_kg: burn[M],
-                });
-                if config.record {
-                    let (atm_b, _) = atmosphere.state_with_gradient(burn[X])?;
-                    let (d_b, mach_b) = drag.drag(&atm_b, burn[V]);
-                    let air = Air {
-                        drag_n: d_b,
-                        mach: mach_b,
-                        rho: atm_b.density_kg_m3,
-                    };
-                    record
-                        .samples
-                        .push(sample(t_b, &burn, &acting, air, g, SampleKind::Burnout));
-                }
+            if self.engine.is_burned_out() {
+                self.burnout(t + tau, y_end_of_burn, &acting, channels)?;
             }
         }
-        n += 1;
+        self.n += 1;
+        Ok(None)
+    }
+
+    /// Air at the current state. Powered: the full atmosphere and all drag derivatives (ṁ_s
+    /// needs D_x, D_xv; the engine needs the ambient pressure). Coasting: only ρ, a and D.
+    fn air(&self, powered: bool) -> FlightResult<(DragDerivatives, f64, f64)> {
+        let (x, v) = (self.y[X], self.y[V]);
+        let drag = &self.vehicle.drag;
+        if powered {
+            let (atm, grad) = self.atmosphere.state_with_gradient(x)?;
+            Ok((
+                drag.derivatives(&atm, &grad, v),
+                atm.density_kg_m3,
+                atm.pressure_pa,
+            ))
+        } else {
+            let (rho, a) = self.atmosphere.density_and_speed_of_sound(x)?;
+            let (drag_n, mach) = drag.drag_rho_a(rho, a, v);
+            let dd = DragDerivatives {
+                drag_n,
+                mach,
+                ..DragDerivatives::default()
+            };
+            Ok((dd, rho, 0.0))
+        }
+    }
+
+    /// The throttle law (Eq. 29–32): ṁ_max, f(x) with the previous step's Isp, ṁ_min only where
+    /// the law needs it, and the engine's evaluation of the chosen flow.
+    fn throttle(
+        &mut self,
+        q: &EngineQuery,
+        dd: &DragDerivatives,
+    ) -> FlightResult<Throttled<E::Evaluation>> {
+        let g = self.config.g_m_s2;
+        let (m, v) = (self.y[M], self.y[V]);
+        let engine = &*self.engine;
+        let max = engine.max_flow(q)?;
+        let isp_f = match self.isp_prev {
+            Some(i) => i,
+            None => engine.evaluate(q, max)?.output().isp_s,
+        };
+        let f = switching_function(dd, m, v, isp_f, g);
+        // ṁ_min only where the law needs it; an evaluation made to test ṁ_s ≥ ṁ_min is reused
+        // when ṁ_s is flown.
+        let mut min: Option<f64> = None;
+        let mut tried: Option<(f64, E::Evaluation)> = None;
+        let decision = self.controller.decide_lazy(
+            f,
+            max,
+            || {
+                let m = engine.min_flow(q)?;
+                min = Some(m);
+                Ok::<f64, FlightError>(m)
+            },
+            |m| {
+                // A non-positive ṁ_s is below any ṁ_min (no engine evaluation at it).
+                if m.is_nan() || m <= 0.0 {
+                    return Ok(false);
+                }
+                // Where the engine cannot run at ṁ_s (e.g. far below its limit), the plain
+                // comparison with ṁ_min decides, as the law states it.
+                match engine.evaluate(q, m) {
+                    Ok(ev) => {
+                        let ok = engine.at_or_above_min(q, m, &ev)?;
+                        tried = Some((m, ev));
+                        Ok(ok)
+                    }
+                    Err(_) => Ok(m >= engine.min_flow(q)?),
+                }
+            },
+            || singular_flow(dd, m, v, g),
+        )?;
+        let ev = match tried {
+            Some((m, ev)) if m == decision.mdot_kg_s => ev,
+            _ => engine.evaluate(q, decision.mdot_kg_s)?,
+        };
+        let out = ev.output();
+        check_output(q.t_s, &out)?;
+        Ok(Throttled {
+            evaluation: Some(ev),
+            out,
+            range: Range {
+                min_kg_s: min.map(|m| m.min(max)),
+                max_kg_s: max,
+            },
+            branch: decision.branch,
+            f,
+        })
+    }
+
+    /// Integrate one segment [ts, ts + h] of a step with thrust and flow held (RK4; the pad
+    /// holds the vehicle until thrust exceeds weight plus drag). `first_drag`: the drag already
+    /// evaluated at the segment's start (the step's start), reused as the first stage.
+    #[allow(clippy::too_many_arguments)]
+    fn segment(
+        &mut self,
+        ts: f64,
+        h: f64,
+        thrust: f64,
+        mdot: f64,
+        first_drag: Option<f64>,
+        burning: bool,
+        acting: &Acting,
+    ) -> FlightResult<Segment> {
+        let g = self.config.g_m_s2;
+        let atmosphere = self.atmosphere;
+        let y = self.y;
+        let eom = PointMassEom {
+            atmosphere,
+            drag: &self.vehicle.drag,
+            g_m_s2: g,
+            thrust_n: thrust,
+            mdot_kg_s: mdot,
+        };
+        let mut rhs = |tt: f64, yy: &[f64; 3]| eom.rhs(tt, yy);
+        let a0 = match first_drag {
+            Some(d) => [y[V], (thrust - d) / y[M] - g, -mdot],
+            None => rhs(ts, &y).map_err(|e| e.into_flight_error(ts, atmosphere))?,
+        };
+        let y1 = if held_on_pad(self.lifted, &y, a0[V]) {
+            [0.0, 0.0, y[M] - mdot * h]
+        } else {
+            if !self.lifted {
+                self.lifted = true;
+                self.tracker.liftoff(ts);
+            }
+            self.tableau
+                .step_with_first_stage(&mut rhs, ts, &y, h, a0)
+                .map_err(|e| e.into_flight_error(ts, atmosphere))?
+        };
+        if !y1.iter().all(|c| c.is_finite()) {
+            return Err(FlightError::NonFinite {
+                t_s: ts + h,
+                what: format!("state {y1:?}"),
+            });
+        }
+        if self.lifted && y[V] > 0.0 && y1[V] <= 0.0 {
+            let a1 = rhs(ts + h, &y1).map_err(|e| e.into_flight_error(ts + h, atmosphere))?;
+            let (s, x_apo) = apogee_in_step(h, y[X], y[V], a0[V], y1[X], y1[V], a1[V]);
+            let t_apo = ts + s;
+            let m_apo = y[M] - mdot * s;
+            if burning {
+                // Apogee while still burning: account for the part burnt up to apogee.
+                self.tracker.add_burn(thrust, mdot, s, t_apo);
+            }
+            let apo = StateEvent {
+                t_s: t_apo,
+                altitude_m: x_apo,
+                velocity_m_s: 0.0,
+                mass_kg: m_apo,
+            };
+            if self.config.record {
+                self.record_apogee(&apo, thrust, mdot, acting)?;
+            }
+            return Ok(Segment::Apogee(apo));
+        }
+        self.y = y1;
+        Ok(Segment::Flown)
+    }
+
+    /// The apogee row of the record.
+    fn record_apogee(
+        &mut self,
+        apo: &StateEvent,
+        thrust: f64,
+        mdot: f64,
+        acting: &Acting,
+    ) -> FlightResult<()> {
+        let (atm_a, grad_a) = self.atmosphere.state_with_gradient(apo.altitude_m)?;
+        let dd_a = self.vehicle.drag.derivatives(&atm_a, &grad_a, 0.0);
+        let acting_apo = Acting {
+            thrust_n: thrust,
+            mdot_kg_s: mdot,
+            isp_s: 0.0,
+            branch: if mdot > 0.0 {
+                acting.branch
+            } else {
+                ControlBranch::Coast
+            },
+            ..*acting
+        };
+        let air = Air {
+            drag_n: dd_a.drag_n,
+            mach: 0.0,
+            rho: atm_a.density_kg_m3,
+        };
+        let y_apo = [apo.altitude_m, 0.0, apo.mass_kg];
+        let g = self.config.g_m_s2;
+        self.record.samples.push(sample(
+            apo.t_s,
+            &y_apo,
+            &acting_apo,
+            air,
+            g,
+            SampleKind::Apogee,
+            None,
+        ));
+        Ok(())
+    }
+
+    /// Burn-out at `t_b` with state `burn` (the end of the powered part of the step).
+    fn burnout(
+        &mut self,
+        t_b: f64,
+        burn: [f64; 3],
+        acting: &Acting,
+        channels: Option<E::Sample>,
+    ) -> FlightResult<()> {
+        let g = self.config.g_m_s2;
+        if !self.lifted {
+            return Err(FlightError::NoLiftOff {
+                thrust_n: self.max_thrust_n,
+                weight_n: self.vehicle.liftoff_mass_kg * g,
+            });
+        }
+        self.tracker.burnout(StateEvent {
+            t_s: t_b,
+            altitude_m: burn[X],
+            velocity_m_s: burn[V],
+            mass_kg: burn[M],
+        });
+        if self.config.record {
+            let (atm_b, _) = self.atmosphere.state_with_gradient(burn[X])?;
+            let (d_b, mach_b) = self.vehicle.drag.drag(&atm_b, burn[V]);
+            let air = Air {
+                drag_n: d_b,
+                mach: mach_b,
+                rho: atm_b.density_kg_m3,
+            };
+            self.record.samples.push(sample(
+                t_b,
+                &burn,
+                acting,
+                air,
+                g,
+                SampleKind::Burnout,
+                channels,
+            ));
+        }
+        Ok(())
+    }
+
+    /// The outcome, at apogee.
+    fn finish(&mut self, apo: StateEvent) -> FlightOutcome<E::Sample> {
+        let mut tracker = std::mem::take(&mut self.tracker);
+        tracker.apogee(apo);
+        let events = tracker.finish(apo.t_s);
+        let record = std::mem::take(&mut self.record);
+        let summary = summarize(&record, &events, self.n as usize + 1);
+        FlightOutcome {
+            record,
+            events,
+            summary,
+            warnings: std::mem::take(&mut self.warnings),
+        }
     }
 }
 
@@ -436,7 +616,15 @@ struct Air {
 }
 
 /// A record row at time `t` and state `y`.
-fn sample(t: f64, y: &[f64; 3], a: &Acting, air: Air, g: f64, kind: SampleKind) -> Sample {
+fn sample<C>(
+    t: f64,
+    y: &[f64; 3],
+    a: &Acting,
+    air: Air,
+    g: f64,
+    kind: SampleKind,
+    engine: Option<C>,
+) -> Sample<C> {
     let ratio = |v: f64| {
         if a.range.max_kg_s > 0.0 {
             v / a.range.max_kg_s
@@ -461,6 +649,7 @@ fn sample(t: f64, y: &[f64; 3], a: &Acting, air: Air, g: f64, kind: SampleKind) 
         switching_f: a.f,
         control_branch: a.branch,
         kind,
+        engine,
     }
 }
 

@@ -1,15 +1,18 @@
 //! The paper's hybrid motor as a flight engine: a [`Motor`] behind the [`Engine`] trait, built
 //! from the conceptual sizing (§IV), with the throttle range of §V.C–D (ṁ_max at ṁo,max, ṁ_min on
-//! the Kalt–Badal separation limit, Eq. 33) and a per-step log of the motor's channels (Sg, O/F,
-//! p_c, η_c*, A_t/A_t,0, …) in SI units.
+//! the Kalt–Badal separation limit, Eq. 33), and the motor's channels of every step (Sg, O/F,
+//! p_c, η_c*, A_t/A_t,0, …, SI units) as the engine sample of the flight record.
 //!
-//! The log is what the share estimation (§VI.C, Eq. 36) replays: it keeps the motor state of every
-//! step, so that the same flows can be re-evaluated with η_c* = 1 and/or the initial throat.
+//! Those samples are what the share estimation (§VI.C, Eq. 36) replays: they keep the motor state
+//! of every step, so that the same flows can be re-evaluated with η_c* = 1 and/or the initial
+//! throat.
 //!
 //! ## Reference
 //! The paper §IV (sizing), §V.C–D (Fig. 8, block diagram), Eq. 33–35; MODEL.md §7, §10–11.
 
-use crate::engine::{Engine, EngineEvaluation, EngineOutput, EngineQuery, FlowRange};
+use crate::engine::{
+    Engine, EngineChannels, EngineEvaluation, EngineOutput, EngineQuery, FlowRange,
+};
 use crate::error::{FlightError, FlightResult};
 use crate::sizing::SizedVehicle;
 use hyflight_motor::cstar::CstarEfficiency;
@@ -144,14 +147,58 @@ impl EngineEvaluation for HybridEvaluation {
     }
 }
 
-/// A hybrid motor flown by the flight loop, logging its channels every step.
+impl EngineChannels for MotorSample {
+    const COLUMNS: &'static [&'static str] = &[
+        "swirl_number",
+        "of",
+        "onboard_of",
+        "pc_pa",
+        "pe_pa",
+        "eta_cstar",
+        "throat_area_ratio",
+        "mdot_o_kg_s",
+        "mdot_f_kg_s",
+        "ambient_pressure_pa",
+        "rdot_m_s",
+        "rdot_throat_m_s",
+        "go_kg_m2_s",
+        "r_port_m",
+        "r_throat_m",
+        "m_ox_kg",
+        "m_fuel_kg",
+    ];
+
+    fn values(&self) -> Vec<f64> {
+        vec![
+            self.swirl_number,
+            self.of,
+            self.onboard_of,
+            self.pc_pa,
+            self.pe_pa,
+            self.eta_cstar,
+            self.throat_area_ratio,
+            self.mdot_o_kg_s,
+            self.mdot_f_kg_s,
+            self.ambient_pressure_pa,
+            self.rdot_m_s,
+            self.rdot_throat_m_s,
+            self.go_kg_m2_s,
+            self.r_port_m,
+            self.r_throat_m,
+            self.m_ox_kg,
+            self.m_fuel_kg,
+        ]
+    }
+}
+
+/// A hybrid motor flown by the flight loop; its channels ride on the flight record
+/// ([`MotorSample`] on every powered row).
 #[derive(Debug, Clone)]
 pub struct HybridEngine {
     motor: Motor,
     r_throat0_m: f64,
     m_ox0_kg: f64,
     m_fuel0_kg: f64,
-    log: Vec<MotorSample>,
 }
 
 impl HybridEngine {
@@ -163,18 +210,12 @@ impl HybridEngine {
             r_throat0_m: s.r_throat_m,
             m_ox0_kg: s.m_ox_kg,
             m_fuel0_kg: s.m_fuel_kg,
-            log: Vec::with_capacity(8192),
         }
     }
 
     /// The motor (its current state and design).
     pub fn motor(&self) -> &Motor {
         &self.motor
-    }
-
-    /// The per-step log of the powered flight.
-    pub fn log(&self) -> &[MotorSample] {
-        &self.log
     }
 
     /// Initial throat radius, m.
@@ -200,6 +241,38 @@ impl HybridEngine {
 
 impl Engine for HybridEngine {
     type Evaluation = HybridEvaluation;
+    type Sample = MotorSample;
+
+    /// The motor's channels: the state the step starts from and what it delivers.
+    fn sample(&self, _q: &EngineQuery, ev: &HybridEvaluation) -> MotorSample {
+        let o = &ev.motor;
+        let s = o.state;
+        MotorSample {
+            t_s: s.t_s,
+            burn_duration_s: ev.output.burn_duration_s,
+            altitude_m: ev.altitude_m,
+            ambient_pressure_pa: o.p_amb_pa,
+            mdot_o_kg_s: o.mdot_o_kg_s,
+            mdot_f_kg_s: o.mdot_f_kg_s,
+            mdot_kg_s: o.mdot_kg_s,
+            of: o.of,
+            onboard_of: s.onboard_of(),
+            swirl_number: o.sg,
+            go_kg_m2_s: o.go_kg_m2_s,
+            pc_pa: o.pc_pa,
+            pe_pa: o.pe_pa,
+            eta_cstar: o.eta_cstar,
+            thrust_n: o.thrust_n,
+            isp_s: o.isp_s,
+            throat_area_ratio: (s.r_throat_m / self.r_throat0_m).powi(2),
+            rdot_m_s: o.rdot_m_s,
+            rdot_throat_m_s: o.rdot_throat_m_s,
+            r_port_m: s.r_port_m,
+            r_throat_m: s.r_throat_m,
+            m_ox_kg: s.m_ox_kg,
+            m_fuel_kg: s.m_fuel_kg,
+        }
+    }
 
     /// ṁ_max at ṁo,max (fixed by the design, §V.D); ṁ_min on the separation limit at the ambient
     /// pressure (Eq. 33), capped at ṁ_max: where the nozzle would separate even at full flow, the
@@ -262,32 +335,6 @@ impl Engine for HybridEngine {
     fn commit(&mut self, ev: &HybridEvaluation) -> FlightResult<()> {
         let o = &ev.motor;
         let s = o.state;
-        let at_ratio = (s.r_throat_m / self.r_throat0_m).powi(2);
-        self.log.push(MotorSample {
-            t_s: s.t_s,
-            burn_duration_s: ev.output.burn_duration_s,
-            altitude_m: ev.altitude_m,
-            ambient_pressure_pa: o.p_amb_pa,
-            mdot_o_kg_s: o.mdot_o_kg_s,
-            mdot_f_kg_s: o.mdot_f_kg_s,
-            mdot_kg_s: o.mdot_kg_s,
-            of: o.of,
-            onboard_of: s.onboard_of(),
-            swirl_number: o.sg,
-            go_kg_m2_s: o.go_kg_m2_s,
-            pc_pa: o.pc_pa,
-            pe_pa: o.pe_pa,
-            eta_cstar: o.eta_cstar,
-            thrust_n: o.thrust_n,
-            isp_s: o.isp_s,
-            throat_area_ratio: at_ratio,
-            rdot_m_s: o.rdot_m_s,
-            rdot_throat_m_s: o.rdot_throat_m_s,
-            r_port_m: s.r_port_m,
-            r_throat_m: s.r_throat_m,
-            m_ox_kg: s.m_ox_kg,
-            m_fuel_kg: s.m_fuel_kg,
-        });
         // Shortened to what remains on the last step, exactly as `evaluate` predicted.
         self.motor.advance(o, ev.dt_s).map_err(Self::wrap(s.t_s))?;
         Ok(())

@@ -25,19 +25,19 @@ use hyflight_thermo::RocketSystem;
 /// O/F-controlled (A-SOFT) or constant swirl (SOFT).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
-pub enum Control {
+pub enum OfControl {
     /// Sg set each step so that the chamber O/F equals the on-board O/F (Eq. 34).
     Controlled,
     /// Sg constant over the burn (searched so that both propellants run out together, or given).
     Uncontrolled,
 }
 
-impl Control {
+impl OfControl {
     /// The name used in tables and case files.
     pub fn name(self) -> &'static str {
         match self {
-            Control::Controlled => "controlled",
-            Control::Uncontrolled => "uncontrolled",
+            OfControl::Controlled => "controlled",
+            OfControl::Uncontrolled => "uncontrolled",
         }
     }
 }
@@ -77,7 +77,7 @@ pub struct HybridCase {
     /// A name for messages and output folders.
     pub name: String,
     pub sizing: SizingInputs,
-    pub control: Control,
+    pub control: OfControl,
     /// Uncontrolled: the constant Sg to fly; `None` searches it (§V.A).
     pub constant_swirl: Option<f64>,
     /// Controlled: optional upper limit of the injector's Sg.
@@ -92,7 +92,7 @@ pub struct HybridCase {
 
 impl HybridCase {
     /// The paper's rocket of `gross_mass_kg` and gross O/F `of`, with drag scale `k_cd`.
-    pub fn paper(gross_mass_kg: f64, of: f64, control: Control, k_cd: f64) -> Self {
+    pub fn paper(gross_mass_kg: f64, of: f64, control: OfControl, k_cd: f64) -> Self {
         HybridCase {
             // Shortest exact decimal forms: distinct inputs give distinct names.
             name: format!("{gross_mass_kg}kg_of{of}_{}", control.name()),
@@ -153,14 +153,25 @@ pub struct HybridMetrics {
 pub struct HybridFlight {
     pub case: HybridCase,
     pub sized: SizedVehicle,
-    pub outcome: FlightOutcome,
-    /// The motor's per-step log over the powered flight.
-    pub log: Vec<MotorSample>,
+    /// The flight; its record carries the motor's channels on every powered row.
+    pub outcome: FlightOutcome<MotorSample>,
     /// Initial throat radius, m.
     pub r_throat0_m: f64,
     /// The swirl mode flown (for replays).
     pub swirl: SwirlMode,
     pub metrics: HybridMetrics,
+}
+
+impl HybridFlight {
+    /// The motor's channels of every powered step, in order.
+    pub fn motor_log(&self) -> impl Iterator<Item = &MotorSample> {
+        self.outcome.record.engine_steps().map(|(_, m)| m)
+    }
+
+    /// Number of powered steps.
+    pub fn powered_steps(&self) -> usize {
+        self.motor_log().count()
+    }
 }
 
 /// Size, build and fly `case` (searching the constant Sg of an uncontrolled rocket if needed).
@@ -173,19 +184,19 @@ pub fn fly_hybrid(case: &HybridCase, system: &RocketSystem) -> FlightResult<Hybr
         drag,
     };
     let atmosphere = StandardAtmosphere::new();
-    let fly_with =
-        |swirl: SwirlMode, record: bool| -> FlightResult<(FlightOutcome, HybridEngine)> {
-            let motor = motor_from_sizing(&sized, system.clone(), swirl, &case.models)?;
-            let mut engine = HybridEngine::new(motor);
-            let config = FlightConfig {
-                record,
-                ..case.config
-            };
-            let outcome = fly(&vehicle, &mut engine, &atmosphere, &config)?;
-            Ok((outcome, engine))
+    let fly_with = |swirl: SwirlMode| -> FlightResult<(FlightOutcome<MotorSample>, HybridEngine)> {
+        let motor = motor_from_sizing(&sized, system.clone(), swirl, &case.models)?;
+        let mut engine = HybridEngine::new(motor);
+        // The metrics are computed from the record's motor channels: always recorded.
+        let config = FlightConfig {
+            record: true,
+            ..case.config
         };
+        let outcome = fly(&vehicle, &mut engine, &atmosphere, &config)?;
+        Ok((outcome, engine))
+    };
     let (swirl, constant_swirl, flights) = match case.control {
-        Control::Controlled => (
+        OfControl::Controlled => (
             SwirlMode::OfControlled {
                 target: OfTarget::OnBoard,
                 sg_max: case.swirl_max,
@@ -193,13 +204,12 @@ pub fn fly_hybrid(case: &HybridCase, system: &RocketSystem) -> FlightResult<Hybr
             None,
             1,
         ),
-        Control::Uncontrolled => match case.constant_swirl {
+        OfControl::Uncontrolled => match case.constant_swirl {
             Some(sg) => (SwirlMode::Constant { sg }, Some(sg), 1),
             None => {
                 // Every search flight is a complete, recorded flight: the converged one is kept.
                 let (sg, flown, flights) = search_constant_swirl(&case.search, |sg| {
-                    let (outcome, engine) =
-                        fly_with(SwirlMode::Constant { sg }, case.config.record)?;
+                    let (outcome, engine) = fly_with(SwirlMode::Constant { sg })?;
                     let (ox, fuel) = engine.residual_fractions();
                     Ok((ox - fuel, (outcome, engine)))
                 })?;
@@ -207,7 +217,6 @@ pub fn fly_hybrid(case: &HybridCase, system: &RocketSystem) -> FlightResult<Hybr
                 return Ok(HybridFlight {
                     case: case.clone(),
                     sized,
-                    log: flown.1.log().to_vec(),
                     r_throat0_m: flown.1.initial_throat_radius_m(),
                     swirl: SwirlMode::Constant { sg },
                     outcome: flown.0,
@@ -216,12 +225,11 @@ pub fn fly_hybrid(case: &HybridCase, system: &RocketSystem) -> FlightResult<Hybr
             }
         },
     };
-    let (outcome, engine) = fly_with(swirl, case.config.record)?;
+    let (outcome, engine) = fly_with(swirl)?;
     let metrics = metrics(&sized, &outcome, &engine, constant_swirl, flights);
     Ok(HybridFlight {
         case: case.clone(),
         sized,
-        log: engine.log().to_vec(),
         r_throat0_m: engine.initial_throat_radius_m(),
         swirl,
         outcome,
@@ -311,12 +319,12 @@ fn search_constant_swirl<T>(
 
 fn metrics(
     sized: &SizedVehicle,
-    outcome: &FlightOutcome,
+    outcome: &FlightOutcome<MotorSample>,
     engine: &HybridEngine,
     constant_swirl: Option<f64>,
     flights_flown: usize,
 ) -> HybridMetrics {
-    let log = engine.log();
+    let log = outcome.record.engine_steps().map(|(_, m)| m);
     let (mut impulse, mut burnt, mut eta_w, mut growth_w) = (0.0, 0.0, 0.0, 0.0);
     let (mut sg_lo, mut sg_hi) = (f64::INFINITY, f64::NEG_INFINITY);
     let (mut of_lo, mut of_hi) = (f64::INFINITY, f64::NEG_INFINITY);

@@ -1,7 +1,8 @@
 //! The flight's time series: one sample per time step (at the step's start, with the engine output
 //! held over that step), plus samples at burn-out (engine still on) and at apogee. SI units.
 //!
-//! Field names are the CSV column names (`serde` renames), so the CLI writes them as they are.
+//! [`CSV_COLUMNS`] names the flight quantities as trajectory tables write them; the engine's own
+//! channels ride on each powered row ([`Sample::engine`]).
 //!
 //! ## Reference
 //! MODEL.md §9 and §12 (recorded quantities); the paper Fig. 14 (throttle ratio and f(x)).
@@ -20,10 +21,21 @@ pub enum SampleKind {
     Apogee,
 }
 
-/// One row of the time series.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
-pub struct Sample {
-    #[serde(rename = "time_s")]
+impl SampleKind {
+    /// Short name used in tables.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            SampleKind::Step => "step",
+            SampleKind::Burnout => "burnout",
+            SampleKind::Apogee => "apogee",
+        }
+    }
+}
+
+/// One row of the time series; `S` is the engine's own channels of the step
+/// ([`crate::engine::Engine::Sample`]), present on powered rows.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sample<S = ()> {
     pub t_s: f64,
     pub altitude_m: f64,
     pub velocity_m_s: f64,
@@ -43,13 +55,15 @@ pub struct Sample {
     /// Specific impulse of the step, s (0 when coasting).
     pub isp_s: f64,
     /// Switching function f(x), Eq. 29 (with the previous step's Isp); 0 when coasting.
-    #[serde(rename = "switching_f")]
     pub switching_f: f64,
     pub control_branch: ControlBranch,
     pub kind: SampleKind,
+    /// The engine's channels of the step: on powered steps and at burn-out (the last step's),
+    /// `None` while coasting and at apogee.
+    pub engine: Option<S>,
 }
 
-/// CSV header matching [`Sample`]'s serialization.
+/// Column names of [`Sample`]'s flight quantities, in table order (the engine's channels follow).
 pub const CSV_COLUMNS: [&str; 16] = [
     "time_s",
     "altitude_m",
@@ -69,22 +83,79 @@ pub const CSV_COLUMNS: [&str; 16] = [
     "kind",
 ];
 
-/// The recorded time series.
-#[derive(Debug, Clone, PartialEq, Default, serde::Serialize)]
-pub struct FlightRecord {
-    pub samples: Vec<Sample>,
-}
-
-impl FlightRecord {
-    /// A record with room for `n` samples.
-    pub fn with_capacity(n: usize) -> Self {
-        FlightRecord {
-            samples: Vec::with_capacity(n),
+impl<S> Sample<S> {
+    /// This row without the engine's channels.
+    pub fn without_engine(&self) -> Sample<()> {
+        Sample {
+            t_s: self.t_s,
+            altitude_m: self.altitude_m,
+            velocity_m_s: self.velocity_m_s,
+            acceleration_m_s2: self.acceleration_m_s2,
+            mass_kg: self.mass_kg,
+            mdot_kg_s: self.mdot_kg_s,
+            throttle_ratio: self.throttle_ratio,
+            min_throttle_ratio: self.min_throttle_ratio,
+            thrust_n: self.thrust_n,
+            drag_n: self.drag_n,
+            mach: self.mach,
+            dynamic_pressure_pa: self.dynamic_pressure_pa,
+            isp_s: self.isp_s,
+            switching_f: self.switching_f,
+            control_branch: self.control_branch,
+            kind: self.kind,
+            engine: self.engine.as_ref().map(|_| ()),
         }
     }
 
+    /// The numeric flight quantities in [`CSV_COLUMNS`] order (`min_throttle_ratio` is `None`
+    /// where it was not computed; `control_branch` and `kind` are not numbers and are left out).
+    pub fn numbers(&self) -> [(&'static str, Option<f64>); 14] {
+        [
+            ("time_s", Some(self.t_s)),
+            ("altitude_m", Some(self.altitude_m)),
+            ("velocity_m_s", Some(self.velocity_m_s)),
+            ("acceleration_m_s2", Some(self.acceleration_m_s2)),
+            ("mass_kg", Some(self.mass_kg)),
+            ("mdot_kg_s", Some(self.mdot_kg_s)),
+            ("throttle_ratio", Some(self.throttle_ratio)),
+            ("min_throttle_ratio", self.min_throttle_ratio),
+            ("thrust_n", Some(self.thrust_n)),
+            ("drag_n", Some(self.drag_n)),
+            ("mach", Some(self.mach)),
+            ("dynamic_pressure_pa", Some(self.dynamic_pressure_pa)),
+            ("isp_s", Some(self.isp_s)),
+            ("switching_f", Some(self.switching_f)),
+        ]
+    }
+}
+
+/// The recorded time series.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FlightRecord<S = ()> {
+    pub samples: Vec<Sample<S>>,
+}
+
+impl<S> Default for FlightRecord<S> {
+    fn default() -> Self {
+        FlightRecord {
+            samples: Vec::new(),
+        }
+    }
+}
+
+impl<S> FlightRecord<S> {
     /// (t, value) pairs of one quantity, for plots.
-    pub fn series(&self, value: impl Fn(&Sample) -> f64) -> Vec<(f64, f64)> {
+    pub fn series(&self, value: impl Fn(&Sample<S>) -> f64) -> Vec<(f64, f64)> {
         self.samples.iter().map(|s| (s.t_s, value(s))).collect()
+    }
+
+    /// The powered steps with their engine channels, in order.
+    pub fn engine_steps(&self) -> impl Iterator<Item = (&Sample<S>, &S)> {
+        self.samples
+            .iter()
+            .filter_map(|s| match (s.kind, &s.engine) {
+                (SampleKind::Step, Some(e)) => Some((s, e)),
+                _ => None,
+            })
     }
 }

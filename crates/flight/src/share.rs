@@ -36,7 +36,7 @@ pub struct IspShares {
     pub loss_erosion_s: f64,
 }
 
-/// Replay `flight` (its motor log) three times and apply Eq. 36.
+/// Replay `flight` (the motor channels of its record) three times and apply Eq. 36.
 pub fn estimate_shares(flight: &HybridFlight, system: &RocketSystem) -> FlightResult<IspShares> {
     // One motor per replay: each keeps its own warm starts along its own history.
     let motor = motor_from_sizing(
@@ -48,7 +48,7 @@ pub fn estimate_shares(flight: &HybridFlight, system: &RocketSystem) -> FlightRe
     let motors = [motor.clone(), motor.clone(), motor];
     let loads = flight.sized.oxidizer_mass_kg + flight.sized.fuel_mass_kg;
     let (mut i1, mut i2, mut i3, mut i_f) = (0.0, 0.0, 0.0, 0.0);
-    for s in &flight.log {
+    for s in flight.motor_log() {
         let state = MotorState {
             t_s: s.t_s,
             r_port_m: s.r_port_m,

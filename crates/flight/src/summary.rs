@@ -49,7 +49,11 @@ pub struct FlightSummary {
 }
 
 /// Summarise a flight.
-pub fn summarize(record: &FlightRecord, events: &FlightEvents, steps: usize) -> FlightSummary {
+pub fn summarize<S>(
+    record: &FlightRecord<S>,
+    events: &FlightEvents,
+    steps: usize,
+) -> FlightSummary {
     let mut s = FlightSummary {
         apogee_m: 0.0,
         apogee_time_s: 0.0,

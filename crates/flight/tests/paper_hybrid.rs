@@ -16,7 +16,7 @@ use std::sync::OnceLock;
 
 use hyflight_flight::cases::APPENDIX_A_K_CD;
 use hyflight_flight::hybrid::paper_system;
-use hyflight_flight::hybrid_flight::{fly_hybrid, Control, HybridCase, HybridFlight};
+use hyflight_flight::hybrid_flight::{fly_hybrid, HybridCase, HybridFlight, OfControl};
 use hyflight_flight::share::{estimate_shares, IspShares};
 use hyflight_thermo::{Products, RocketSystem};
 
@@ -32,7 +32,7 @@ const CASES: [(f64, f64); 5] = [
 /// Index of 2100 kg, O/F 1.9 in [`CASES`]; the three scales at O/F 1.9 are indices 0..3.
 const C2100: usize = 0;
 const C233: usize = 2;
-const CONTROLS: [Control; 2] = [Control::Controlled, Control::Uncontrolled];
+const CONTROLS: [OfControl; 2] = [OfControl::Controlled, OfControl::Uncontrolled];
 
 static SYSTEM: OnceLock<RocketSystem> = OnceLock::new();
 static FLIGHTS: [[OnceLock<HybridFlight>; 2]; CASES.len()] =
@@ -44,20 +44,20 @@ fn system() -> &'static RocketSystem {
     SYSTEM.get_or_init(|| paper_system(&Products::Paper).expect("paper thermochemistry"))
 }
 
-fn control_index(control: Control) -> usize {
+fn control_index(control: OfControl) -> usize {
     match control {
-        Control::Controlled => 0,
-        Control::Uncontrolled => 1,
+        OfControl::Controlled => 0,
+        OfControl::Uncontrolled => 1,
     }
 }
 
-fn case(i: usize, control: Control) -> HybridCase {
+fn case(i: usize, control: OfControl) -> HybridCase {
     let (m, of) = CASES[i];
     HybridCase::paper(m, of, control, APPENDIX_A_K_CD)
 }
 
 /// Case `i` of [`CASES`] flown with `control` (once per test binary).
-fn flight(i: usize, control: Control) -> &'static HybridFlight {
+fn flight(i: usize, control: OfControl) -> &'static HybridFlight {
     FLIGHTS[i][control_index(control)].get_or_init(|| {
         let c = case(i, control);
         fly_hybrid(&c, system()).unwrap_or_else(|e| panic!("{}: {e}", c.name))
@@ -65,7 +65,7 @@ fn flight(i: usize, control: Control) -> &'static HybridFlight {
 }
 
 /// The Eq. 36 replays of case `i` flown with `control` (once per test binary).
-fn shares(i: usize, control: Control) -> &'static IspShares {
+fn shares(i: usize, control: OfControl) -> &'static IspShares {
     SHARES[i][control_index(control)].get_or_init(|| {
         let f = flight(i, control);
         estimate_shares(f, system()).unwrap_or_else(|e| panic!("{}: {e}", f.case.name))
@@ -82,10 +82,10 @@ fn rel(a: f64, b: f64) -> f64 {
 #[test]
 fn val_paper_controlled_holds_onboard_of() {
     for i in [C2100, C233] {
-        let f = flight(i, Control::Controlled);
+        let f = flight(i, OfControl::Controlled);
         let mut held = 0usize;
         let mut worst: f64 = 0.0;
-        for s in f.log.iter().filter(|s| s.swirl_number > 0.0) {
+        for s in f.motor_log().filter(|s| s.swirl_number > 0.0) {
             let e = rel(s.of, s.onboard_of);
             worst = worst.max(e);
             assert!(
@@ -102,11 +102,11 @@ fn val_paper_controlled_holds_onboard_of() {
         println!(
             "{}: {held} of {} steps with Sg > 0, worst |O/F − O/F_onboard|/O/F_onboard = {worst:.2e}",
             f.case.name,
-            f.log.len()
+            f.powered_steps()
         );
         // Where Sg is clamped at 0 (Eq. 34 asks Sg² < 0), even axial injection burns too much
         // fuel: the chamber O/F stays below the on-board one (the shift is only reduced).
-        for s in f.log.iter().filter(|s| s.swirl_number == 0.0) {
+        for s in f.motor_log().filter(|s| s.swirl_number == 0.0) {
             assert!(
                 s.of <= s.onboard_of * (1.0 + 1e-12),
                 "{}: t = {} s, Sg = 0 but chamber O/F {} > on-board {}",
@@ -125,7 +125,12 @@ fn val_paper_controlled_holds_onboard_of() {
         // about a fifth of the burn (1264 of 6265 steps).
         assert!(held > 0, "{}: no step with Sg > 0", f.case.name);
         if i == C2100 {
-            assert_eq!(held, f.log.len(), "{}: a step with Sg = 0", f.case.name);
+            assert_eq!(
+                held,
+                f.powered_steps(),
+                "{}: a step with Sg = 0",
+                f.case.name
+            );
         }
     }
 }
@@ -147,10 +152,10 @@ fn val_paper_uncontrolled_spends_both_propellants() {
     const PAPER_SG: f64 = 3.69;
     const TOL: f64 = 0.016;
     for i in [C2100, C233] {
-        let m = &flight(i, Control::Uncontrolled).metrics;
+        let m = &flight(i, OfControl::Uncontrolled).metrics;
         println!(
             "{}: Sg = {:?}, residual oxidizer {:.3e}, fuel {:.3e}, O/F {:.3}–{:.3}, {} flights",
-            case(i, Control::Uncontrolled).name,
+            case(i, OfControl::Uncontrolled).name,
             m.constant_swirl,
             m.residual_oxidizer_fraction,
             m.residual_fuel_fraction,
@@ -167,7 +172,7 @@ fn val_paper_uncontrolled_spends_both_propellants() {
         assert_eq!(m.swirl_min, sg);
         assert_eq!(m.swirl_max, sg);
     }
-    let m = &flight(C2100, Control::Uncontrolled).metrics;
+    let m = &flight(C2100, OfControl::Uncontrolled).metrics;
     let sg = m.constant_swirl.unwrap();
     println!(
         "2100 kg O/F 1.9: Sg ours {sg:.4}, paper {PAPER_SG} ({:+.2} %); O/F shift ours {:.3}–{:.3}, paper 1.22–2.33",
@@ -183,7 +188,10 @@ fn val_paper_uncontrolled_spends_both_propellants() {
 /// Ours: 85.946 % and 85.502 %; tolerance 0.2 percentage points.
 #[test]
 fn val_paper_cstar_efficiency_weighted_2100_of19() {
-    for (control, paper) in [(Control::Controlled, 0.859), (Control::Uncontrolled, 0.855)] {
+    for (control, paper) in [
+        (OfControl::Controlled, 0.859),
+        (OfControl::Uncontrolled, 0.855),
+    ] {
         let eta = flight(C2100, control).metrics.cstar_eff_weighted;
         println!(
             "2100 kg O/F 1.9 {}: η_c* weighted ours {:.3} %, paper {:.1} %",
@@ -207,8 +215,8 @@ fn val_paper_cstar_efficiency_weighted_2100_of19() {
 #[test]
 fn val_paper_controlled_beats_uncontrolled() {
     for (i, &(mass, of)) in CASES.iter().enumerate() {
-        let c = &flight(i, Control::Controlled).metrics;
-        let u = &flight(i, Control::Uncontrolled).metrics;
+        let c = &flight(i, OfControl::Controlled).metrics;
+        let u = &flight(i, OfControl::Uncontrolled).metrics;
         let isp_gain = 100.0 * (c.isp_avg_s / u.isp_avg_s - 1.0);
         let apogee_gain = 100.0 * (c.apogee_m / u.apogee_m - 1.0);
         println!(
@@ -285,8 +293,8 @@ fn val_paper_share_eq36() {
             erosion_loss[i][k] = s.loss_erosion_s;
         }
         let gain = 100.0
-            * (shares(i, Control::Controlled).isp_ideal_s
-                / shares(i, Control::Uncontrolled).isp_ideal_s
+            * (shares(i, OfControl::Controlled).isp_ideal_s
+                / shares(i, OfControl::Uncontrolled).isp_ideal_s
                 - 1.0);
         println!(
             "{:>6} kg: ideal-Isp gain of O/F control {gain:+.3} %",
@@ -320,7 +328,7 @@ fn mass_conservation_coupled() {
         let f = flight(C2100, control);
         let (m_o, m_sf) = (f.sized.oxidizer_mass_kg, f.sized.fuel_mass_kg);
         let (mut burnt, mut burnt_o, mut burnt_f) = (0.0, 0.0, 0.0);
-        for s in &f.log {
+        for s in f.motor_log() {
             burnt += s.mdot_kg_s * s.burn_duration_s;
             burnt_o += s.mdot_o_kg_s * s.burn_duration_s;
             burnt_f += s.mdot_f_kg_s * s.burn_duration_s;
@@ -352,7 +360,7 @@ fn mass_conservation_coupled() {
             f.metrics.total_impulse_n_s,
             f.outcome.summary.total_impulse_n_s
         );
-        if control == Control::Controlled {
+        if control == OfControl::Controlled {
             assert_eq!(f.metrics.residual_oxidizer_fraction, 0.0);
             assert_eq!(f.metrics.residual_fuel_fraction, 0.0);
             assert!(rel(final_mass, gross - (m_o + m_sf)) < 1e-9);
@@ -365,18 +373,18 @@ fn mass_conservation_coupled() {
 /// has flown — gives bit-identical metrics and motor logs, equal to the cached flight's.
 #[test]
 fn determinism_same_metrics_twice() {
-    let c = case(C2100, Control::Controlled);
+    let c = case(C2100, OfControl::Controlled);
     let a = fly_hybrid(&c, system()).unwrap();
     let c2 = c.clone();
     let b = std::thread::spawn(move || fly_hybrid(&c2, system()).unwrap())
         .join()
         .unwrap();
-    let cached = flight(C2100, Control::Controlled);
+    let cached = flight(C2100, OfControl::Controlled);
     for other in [&b, cached] {
         // Debug prints f64 as the shortest string that round-trips: equal strings, equal bits.
         assert_eq!(format!("{:?}", a.metrics), format!("{:?}", other.metrics));
-        assert_eq!(a.log.len(), other.log.len());
-        for (x, y) in a.log.iter().zip(&other.log) {
+        assert_eq!(a.powered_steps(), other.powered_steps());
+        for (x, y) in a.motor_log().zip(other.motor_log()) {
             assert_eq!(format!("{x:?}"), format!("{y:?}"), "t = {} s", x.t_s);
         }
     }

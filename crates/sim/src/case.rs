@@ -1,0 +1,834 @@
+//! Case files: the TOML schema of a flight (`[vehicle]`, `[engine]`, `[drag]`, `[throttle]`,
+//! `[simulation]`) and its translation into checked SI models.
+//!
+//! `[engine]`'s `type` selects `constant_isp`, `eng_file` or `hybrid` (a tagged enum). A
+//! `hybrid` engine is the paper's rocket: sized from its gross mass and gross O/F (docs/model.md
+//! §7; no `[vehicle]` table) and flown coupled with its motor, O/F-controlled or with a constant
+//! swirl number (§11). Quantities may carry units ("656 mm", "260 s"); they are converted to SI
+//! here, once, and every check names the TOML path of the field, its value and the bound.
+//!
+//! ## Reference
+//! The paper §IV–VI and Appendix A; docs/model.md §7–12.
+
+use crate::error::{check, non_negative, positive, SimError, SimResult};
+use crate::units::{Dim, Quantity};
+use hyflight_flight::cases::APPENDIX_A_K_CD;
+use hyflight_flight::control::{ControlLaw, DEFAULT_DELTA};
+use hyflight_flight::drag::{CdTable, DragModel};
+use hyflight_flight::engine::{ConstantIspEngine, MinFlow, ThrustCurveEngine};
+use hyflight_flight::flight::{FlightConfig, Vehicle};
+use hyflight_flight::hybrid_flight::{HybridCase, OfControl};
+use hyflight_flight::rasp::ThrustCurve;
+use hyflight_flight::sizing::size;
+use serde::Deserialize;
+use std::path::{Path, PathBuf};
+
+/// A flight case file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CaseFile {
+    /// Name of the case (used in titles and metadata).
+    pub name: String,
+    #[serde(default)]
+    pub description: Option<String>,
+    /// Required for `constant_isp` and `eng_file`; absent for `hybrid` (sized from `[engine]`).
+    #[serde(default)]
+    pub vehicle: Option<VehicleSpec>,
+    pub engine: EngineSpec,
+    #[serde(default)]
+    pub drag: DragSpec,
+    #[serde(default)]
+    pub throttle: ThrottleSpec,
+    /// The old name of `[throttle]`: refused with a message that names the new key.
+    #[serde(default)]
+    pub control: Option<toml::Value>,
+    #[serde(default)]
+    pub simulation: SimulationSpec,
+}
+
+/// `[vehicle]`
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VehicleSpec {
+    /// Lift-off mass including all propellant.
+    pub gross_mass: Quantity,
+    /// Burn-out mass (constant_isp: the propellant is gross − final; eng_file: optional check).
+    #[serde(default)]
+    pub final_mass: Option<Quantity>,
+    /// Drag reference diameter (A_ref = π d²/4); or give `reference_area`.
+    #[serde(default)]
+    pub diameter: Option<Quantity>,
+    #[serde(default)]
+    pub reference_area: Option<Quantity>,
+}
+
+/// `[engine]`, selected by `type`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum EngineSpec {
+    /// Constant specific impulse with a throttle range (the paper's Appendix A).
+    ConstantIsp {
+        isp: Quantity,
+        /// Full flow; or give `liftoff_acceleration`.
+        #[serde(default)]
+        max_flow: Option<Quantity>,
+        /// Net upward acceleration at lift-off at full flow: ṁ_max = m0 (a0 + g0)/(Isp g0).
+        #[serde(default)]
+        liftoff_acceleration: Option<Quantity>,
+        #[serde(default)]
+        min_flow: MinFlowSpec,
+    },
+    /// A RASP `.eng` thrust curve (path relative to the case file); not throttleable.
+    EngFile { path: PathBuf },
+    /// The paper's hybrid rocket, sized from its gross mass and gross O/F (MODEL.md §7) and
+    /// flown coupled with its motor (§11).
+    Hybrid(Box<HybridSpec>),
+}
+
+/// `[engine.min_flow]`: ṁ_min / ṁ_max.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum MinFlowSpec {
+    /// A constant ratio in [0, 1].
+    Ratio { ratio: f64 },
+    /// intercept + slope_per_km · x[km] below `ceiling`, 0 above (Eq. 39).
+    LinearAltitude {
+        intercept: f64,
+        slope_per_km: f64,
+        ceiling: Quantity,
+    },
+}
+
+impl Default for MinFlowSpec {
+    fn default() -> Self {
+        MinFlowSpec::Ratio { ratio: 0.0 }
+    }
+}
+
+/// `[engine]` with `type = "hybrid"`: the paper's rocket. Every table below it is optional and
+/// defaults to the paper's values (MODEL.md §4–7, §11).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HybridSpec {
+    /// The tag `type = "hybrid"` (consumed by [`EngineSpec`]; seen only by [`HybridCaseFile`]).
+    #[serde(rename = "type", default)]
+    #[allow(dead_code)]
+    pub kind: Option<String>,
+    /// Gross (lift-off) mass m_i.
+    pub gross_mass: Quantity,
+    /// Gross propellant O/F (= lift-off O/F).
+    pub of: f64,
+    /// "controlled" (A-SOFT, Sg from Eq. 34) or "uncontrolled" (SOFT, constant Sg).
+    pub control: String,
+    /// Uncontrolled: the constant Sg to fly; absent → searched so that both propellants run out
+    /// together (§V.A).
+    #[serde(default)]
+    pub swirl: Option<f64>,
+    /// Controlled: an upper limit of the injector's Sg (absent: none).
+    #[serde(default)]
+    pub swirl_max: Option<f64>,
+    /// Post-combustion chamber volume, m³ (0 in the paper's conceptual design).
+    #[serde(default)]
+    pub post_chamber_volume: Option<Quantity>,
+    #[serde(default)]
+    pub search: SwirlSearchSpec,
+    #[serde(default)]
+    pub sizing: SizingSpec,
+    #[serde(default)]
+    pub regression: RegressionSpec,
+    #[serde(default)]
+    pub cstar: CstarSpec,
+    #[serde(default)]
+    pub erosion: ErosionSpec,
+}
+
+/// `[engine.search]`: the constant-Sg search of an uncontrolled rocket.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SwirlSearchSpec {
+    /// Bracket of Sg (default 0–20).
+    #[serde(default)]
+    pub min: Option<f64>,
+    #[serde(default)]
+    pub max: Option<f64>,
+    /// Where the iteration starts (default 3.5); inside [min, max].
+    #[serde(default)]
+    pub guess: Option<f64>,
+    /// |ox left/ox load − fuel left/fuel load| to converge (default 5e-4).
+    #[serde(default)]
+    pub tolerance: Option<f64>,
+    #[serde(default)]
+    pub max_iterations: Option<usize>,
+}
+
+/// `[engine.sizing]`: the conceptual-design assumptions of §IV.A.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SizingSpec {
+    /// m_p / m_i (0.714).
+    #[serde(default)]
+    pub propellant_fraction: Option<f64>,
+    /// Sg at lift-off the vehicle is sized with (6.0); the same vehicle flies both control types.
+    #[serde(default)]
+    pub swirl: Option<f64>,
+    /// (F/W)_i (10).
+    #[serde(default)]
+    pub thrust_to_weight: Option<f64>,
+    /// Design-phase Isp (280 s).
+    #[serde(default)]
+    pub design_isp: Option<Quantity>,
+    /// φ_in = r_p0 / r_t (2).
+    #[serde(default)]
+    pub phi_in: Option<f64>,
+    /// Go_max at lift-off (350 kg/(m² s)).
+    #[serde(default)]
+    pub go_max: Option<Quantity>,
+    /// Solid-fuel density (900 kg/m³: a substitute, the paper does not give it).
+    #[serde(default)]
+    pub fuel_density: Option<Quantity>,
+    /// Liquid-oxygen density for the tank (1141 kg/m³).
+    #[serde(default)]
+    pub oxidizer_density: Option<Quantity>,
+    /// A_e / A_t (5).
+    #[serde(default)]
+    pub expansion_ratio: Option<f64>,
+}
+
+/// `[engine.regression]`: ṙ = a0 Go^n1 (1 + Sg²)^n2 (Eq. 2–3).
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RegressionSpec {
+    /// a0 in the paper's units: ṙ in mm/s with Go in kg/(m² s) (exp(−2.22) = 0.10861).
+    #[serde(default)]
+    pub a0: Option<f64>,
+    /// Oxidizer-flux exponent (0.640).
+    #[serde(default)]
+    pub n1: Option<f64>,
+    /// Swirl exponent (0.156).
+    #[serde(default)]
+    pub n2: Option<f64>,
+}
+
+/// `[engine.cstar]`: η_c* = min((α Sg + η_∞)(1 − exp(−k̄ L̄*)), 1) (Eq. 13–14).
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CstarSpec {
+    /// α (8.03e-3).
+    #[serde(default)]
+    pub alpha: Option<f64>,
+    /// η_∞ (0.825).
+    #[serde(default)]
+    pub eta_inf: Option<f64>,
+    /// k̄ (20.3).
+    #[serde(default)]
+    pub k_bar: Option<f64>,
+    /// τ_i (10 ms).
+    #[serde(default)]
+    pub tau_i: Option<Quantity>,
+}
+
+/// `[engine.erosion]`: the graphite throat (§III.C).
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ErosionSpec {
+    /// Throat wall temperature T_w (3000 K).
+    #[serde(default)]
+    pub wall_temperature: Option<Quantity>,
+    /// ρ_n (1700 kg/m³).
+    #[serde(default)]
+    pub graphite_density: Option<Quantity>,
+    /// Film temperature / core temperature (1.05).
+    #[serde(default)]
+    pub recovery_factor: Option<f64>,
+}
+
+/// `[drag]`
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DragSpec {
+    /// Scale factor k_CD on the table (default 1; for a hybrid rocket the Appendix A fit
+    /// `hyflight_flight::cases::APPENDIX_A_K_CD`, as in `hyflight paper`).
+    #[serde(default)]
+    pub k_cd: Option<f64>,
+    /// User table: Mach (strictly increasing) and C_D; default the MODEL.md §8 table.
+    #[serde(default)]
+    pub mach: Option<Vec<f64>>,
+    #[serde(default)]
+    pub cd: Option<Vec<f64>>,
+}
+
+/// `[throttle]`: the throttle law (Appendix A) and its switching band.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ThrottleSpec {
+    /// "a" or "b" (Appendix A); default "b".
+    #[serde(default = "law_b")]
+    pub law: ControlLaw,
+    #[serde(default = "delta")]
+    pub delta: f64,
+}
+
+fn law_b() -> ControlLaw {
+    ControlLaw::B
+}
+
+fn delta() -> f64 {
+    DEFAULT_DELTA
+}
+
+impl Default for ThrottleSpec {
+    fn default() -> Self {
+        ThrottleSpec {
+            law: ControlLaw::B,
+            delta: DEFAULT_DELTA,
+        }
+    }
+}
+
+/// `[simulation]`
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationSpec {
+    #[serde(default)]
+    pub dt: Option<Quantity>,
+    #[serde(default)]
+    pub max_time: Option<Quantity>,
+}
+
+/// The engine of a case, ready to fly.
+pub enum CaseEngine {
+    ConstantIsp(ConstantIspEngine),
+    EngFile(ThrustCurveEngine),
+    /// The coupled hybrid flight (sizing → motor → flight).
+    Hybrid(Box<HybridCase>),
+}
+
+impl CaseEngine {
+    /// The `type` of the case file's `[engine]`.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            CaseEngine::ConstantIsp(_) => "constant_isp",
+            CaseEngine::EngFile(_) => "eng_file",
+            CaseEngine::Hybrid(_) => "hybrid",
+        }
+    }
+}
+
+/// A case turned into SI values and models.
+pub struct Case {
+    pub file: CaseFile,
+    /// For a hybrid rocket: the sized vehicle (diameter from the sizing).
+    pub vehicle: Vehicle,
+    pub engine: CaseEngine,
+    pub config: FlightConfig,
+}
+
+/// A case file with a hybrid `[engine]` read as a plain table rather than through the tagged
+/// [`EngineSpec`]: serde's tagged enums lose the key and line of a type error (`of = "x"` would
+/// only point at `[engine]`), this reading keeps them. Used only to word a parse error.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(dead_code)]
+struct HybridCaseFile {
+    name: String,
+    #[serde(default)]
+    description: Option<String>,
+    #[serde(default)]
+    vehicle: Option<VehicleSpec>,
+    engine: HybridSpec,
+    #[serde(default)]
+    drag: DragSpec,
+    #[serde(default)]
+    throttle: ThrottleSpec,
+    #[serde(default)]
+    control: Option<toml::Value>,
+    #[serde(default)]
+    simulation: SimulationSpec,
+}
+
+/// The parse error of a case file, worded by the hybrid reading when `[engine]` is a hybrid.
+fn parse_error(text: &str, e: toml::de::Error) -> String {
+    let is_hybrid = toml::from_str::<toml::Table>(text).ok().is_some_and(|t| {
+        t.get("engine")
+            .and_then(|e| e.get("type"))
+            .and_then(|v| v.as_str())
+            == Some("hybrid")
+    });
+    if is_hybrid {
+        if let Err(h) = toml::from_str::<HybridCaseFile>(text) {
+            return h.to_string();
+        }
+    }
+    e.to_string()
+}
+
+/// Parse a case file's text (`label` names it in errors: its path or `<case>`).
+pub fn parse_case_text(text: &str, label: &Path) -> SimResult<CaseFile> {
+    toml::from_str(text).map_err(|e| SimError::CaseFile {
+        path: label.to_path_buf(),
+        message: parse_error(text, e),
+    })
+}
+
+/// Check a parsed case file and build its models; relative paths start at `base_dir`.
+pub fn build_case(file: CaseFile, base_dir: &Path) -> SimResult<Case> {
+    if file.control.is_some() {
+        return Err(SimError::input(
+            "control",
+            "the throttle law's table is now called [throttle] (law, delta): rename [control] \
+             to [throttle]",
+        ));
+    }
+    let config = flight_config(&file)?;
+    let d = &file.drag;
+    let table = match (&d.mach, &d.cd) {
+        (None, None) => CdTable::default(),
+        (Some(m), Some(c)) => CdTable::new(m.clone(), c.clone())?,
+        _ => {
+            return Err(SimError::input(
+                "drag",
+                "give both `mach` and `cd`, or neither",
+            ))
+        }
+    };
+    let (vehicle, engine) = match &file.engine {
+        EngineSpec::Hybrid(h) => hybrid_vehicle(&file, h, table, config)?,
+        EngineSpec::ConstantIsp {
+            isp,
+            max_flow,
+            liftoff_acceleration,
+            min_flow,
+        } => {
+            let (vehicle, m_final) = plain_vehicle(&file, table)?;
+            let m0 = vehicle.liftoff_mass_kg;
+            let isp = positive("engine.isp", isp.si("engine.isp", Dim::Time)?, "s")?;
+            let mdot_max =
+                match (max_flow, liftoff_acceleration) {
+                    (Some(q), None) => positive(
+                        "engine.max_flow",
+                        q.si("engine.max_flow", Dim::MassFlow)?,
+                        "kg/s",
+                    )?,
+                    (None, Some(q)) => {
+                        let a0 = q.si("engine.liftoff_acceleration", Dim::Acceleration)?;
+                        if !(a0.is_finite() && a0 > 0.0) {
+                            return Err(SimError::input(
+                                "engine.liftoff_acceleration",
+                                format!(
+                                "{a0} m/s2 is out of range: must be > 0 (the rocket must lift off)"
+                            ),
+                            ));
+                        }
+                        ConstantIspEngine::max_flow_for_liftoff_acceleration(m0, a0, isp)
+                    }
+                    _ => return Err(SimError::input(
+                        "engine",
+                        "constant_isp needs exactly one of `max_flow` and `liftoff_acceleration`",
+                    )),
+                };
+            let mf = m_final.ok_or_else(|| {
+                SimError::input("vehicle.final_mass", "required with a constant_isp engine")
+            })?;
+            let min = match min_flow {
+                MinFlowSpec::Ratio { ratio } => MinFlow::Ratio(*ratio),
+                MinFlowSpec::LinearAltitude {
+                    intercept,
+                    slope_per_km,
+                    ceiling,
+                } => MinFlow::LinearInAltitude {
+                    intercept: check(
+                        "engine.min_flow.intercept",
+                        *intercept,
+                        "",
+                        |v| (0.0..=1.0).contains(&v),
+                        "must be in [0, 1] (a ratio of flows at sea level)",
+                    )?,
+                    slope_per_km: check(
+                        "engine.min_flow.slope_per_km",
+                        *slope_per_km,
+                        "1/km",
+                        |v| v <= 0.0,
+                        "must be <= 0 (the separation limit falls with altitude)",
+                    )?,
+                    ceiling_m: positive(
+                        "engine.min_flow.ceiling",
+                        ceiling.si("engine.min_flow.ceiling", Dim::Length)?,
+                        "m",
+                    )?,
+                },
+            };
+            let engine = ConstantIspEngine::new(isp, mdot_max, min, m0 - mf)?;
+            (vehicle, CaseEngine::ConstantIsp(engine))
+        }
+        EngineSpec::EngFile { path } => {
+            let (vehicle, m_final) = plain_vehicle(&file, table)?;
+            let m0 = vehicle.liftoff_mass_kg;
+            let p = base_dir.join(path);
+            let text = std::fs::read_to_string(&p).map_err(|e| SimError::io(&p, e))?;
+            let curve = ThrustCurve::parse_eng(&text).map_err(|e| SimError::CaseFile {
+                path: p.clone(),
+                message: e.to_string(),
+            })?;
+            if curve.propellant_mass_kg >= m0 {
+                return Err(SimError::input(
+                    "engine.path",
+                    format!(
+                        "the motor's propellant {} kg must be < vehicle.gross_mass = {m0} kg",
+                        curve.propellant_mass_kg
+                    ),
+                ));
+            }
+            if let Some(mf) = m_final {
+                let implied = m0 - curve.propellant_mass_kg;
+                if (mf - implied).abs() > 1e-6 * m0 {
+                    return Err(SimError::input(
+                        "vehicle.final_mass",
+                        format!(
+                            "{mf} kg disagrees with gross mass − the motor's propellant = {implied} kg"
+                        ),
+                    ));
+                }
+            }
+            (vehicle, CaseEngine::EngFile(ThrustCurveEngine::new(curve)?))
+        }
+    };
+    Ok(Case {
+        file,
+        vehicle,
+        engine,
+        config,
+    })
+}
+
+/// A hybrid rocket's vehicle (sized from `[engine]`; no `[vehicle]` table) and engine.
+fn hybrid_vehicle(
+    file: &CaseFile,
+    h: &HybridSpec,
+    table: CdTable,
+    config: FlightConfig,
+) -> SimResult<(Vehicle, CaseEngine)> {
+    if file.vehicle.is_some() {
+        return Err(SimError::input(
+            "vehicle",
+            "a hybrid rocket is sized from [engine] (gross_mass, of; MODEL.md §7): \
+             remove the [vehicle] table",
+        ));
+    }
+    let k_cd = match file.drag.k_cd {
+        Some(k) => non_negative("drag.k_cd", k, "")?,
+        None => APPENDIX_A_K_CD,
+    };
+    let case = hybrid_case(&file.name, h, table, k_cd, config)?;
+    // Sized here to check the design before flying; `fly_hybrid` sizes the same inputs.
+    let sized = size(&case.sizing)?;
+    let drag = DragModel::with_diameter(case.cd_table.clone(), k_cd, sized.diameter_m)?;
+    Ok((
+        Vehicle {
+            liftoff_mass_kg: sized.inputs.gross_mass_kg,
+            drag,
+        },
+        CaseEngine::Hybrid(Box::new(case)),
+    ))
+}
+
+/// `[vehicle]` of a constant_isp or eng_file case: the vehicle (gross mass, drag on the given
+/// reference area) and the final mass (optional here), SI.
+fn plain_vehicle(file: &CaseFile, table: CdTable) -> SimResult<(Vehicle, Option<f64>)> {
+    let v = file.vehicle.as_ref().ok_or_else(|| {
+        SimError::input(
+            "vehicle",
+            "the [vehicle] table (gross_mass, final_mass, diameter) is required with this engine",
+        )
+    })?;
+    let m0 = positive(
+        "vehicle.gross_mass",
+        v.gross_mass.si("vehicle.gross_mass", Dim::Mass)?,
+        "kg",
+    )?;
+    let m_final = match &v.final_mass {
+        Some(q) => {
+            let mf = positive(
+                "vehicle.final_mass",
+                q.si("vehicle.final_mass", Dim::Mass)?,
+                "kg",
+            )?;
+            if mf >= m0 {
+                return Err(SimError::input(
+                    "vehicle.final_mass",
+                    format!("{mf} kg is out of range: must be < vehicle.gross_mass = {m0} kg"),
+                ));
+            }
+            Some(mf)
+        }
+        None => None,
+    };
+    let area = match (&v.diameter, &v.reference_area) {
+        (Some(d), None) => {
+            let d = positive(
+                "vehicle.diameter",
+                d.si("vehicle.diameter", Dim::Length)?,
+                "m",
+            )?;
+            std::f64::consts::PI * 0.25 * d * d
+        }
+        (None, Some(a)) => positive(
+            "vehicle.reference_area",
+            a.si("vehicle.reference_area", Dim::Area)?,
+            "m2",
+        )?,
+        _ => {
+            return Err(SimError::input(
+                "vehicle",
+                "give exactly one of `diameter` and `reference_area`",
+            ))
+        }
+    };
+    let drag = DragModel::new(table, file.drag.k_cd.unwrap_or(1.0), area)?;
+    Ok((
+        Vehicle {
+            liftoff_mass_kg: m0,
+            drag,
+        },
+        m_final,
+    ))
+}
+
+/// `[control]` and `[simulation]` as flight settings.
+fn flight_config(file: &CaseFile) -> SimResult<FlightConfig> {
+    let s = &file.simulation;
+    let mut config = FlightConfig {
+        law: file.throttle.law,
+        delta: file.throttle.delta,
+        ..FlightConfig::default()
+    };
+    if let Some(q) = &s.dt {
+        config.dt_s = positive("simulation.dt", q.si("simulation.dt", Dim::Time)?, "s")?;
+    }
+    if let Some(q) = &s.max_time {
+        config.max_time_s = positive(
+            "simulation.max_time",
+            q.si("simulation.max_time", Dim::Time)?,
+            "s",
+        )?;
+    }
+    positive("throttle.delta", config.delta, "")?;
+    Ok(config)
+}
+
+/// `[engine]` of type hybrid → the flight crate's [`HybridCase`], every value checked here with
+/// its field name (so that the sizing and the motor only see valid numbers).
+fn hybrid_case(
+    name: &str,
+    h: &HybridSpec,
+    cd_table: CdTable,
+    k_cd: f64,
+    config: FlightConfig,
+) -> SimResult<HybridCase> {
+    let m0 = positive(
+        "engine.gross_mass",
+        h.gross_mass.si("engine.gross_mass", Dim::Mass)?,
+        "kg",
+    )?;
+    let of = positive("engine.of", h.of, "")?;
+    let control = match h.control.as_str() {
+        "controlled" => OfControl::Controlled,
+        "uncontrolled" => OfControl::Uncontrolled,
+        other => {
+            return Err(SimError::input(
+                "engine.control",
+                format!("'{other}' is not a control type: expected \"controlled\" (A-SOFT, Sg from Eq. 34) or \"uncontrolled\" (SOFT, constant Sg)"),
+            ))
+        }
+    };
+    let mut case = HybridCase::paper(m0, of, control, k_cd);
+    case.name = name.to_string();
+    case.cd_table = cd_table;
+    case.config = config;
+
+    match (control, h.swirl, h.swirl_max) {
+        (OfControl::Controlled, Some(sg), _) => {
+            return Err(SimError::input(
+                "engine.swirl",
+                format!("{sg}: a constant Sg is for control = \"uncontrolled\"; a controlled rocket sets Sg each step (use swirl_max for a limit)"),
+            ))
+        }
+        (OfControl::Uncontrolled, _, Some(s)) => {
+            return Err(SimError::input(
+                "engine.swirl_max",
+                format!("{s}: a swirl limit is for control = \"controlled\""),
+            ))
+        }
+        _ => {}
+    }
+    if let Some(sg) = h.swirl {
+        case.constant_swirl = Some(non_negative("engine.swirl", sg, "")?);
+    }
+    if let Some(s) = h.swirl_max {
+        case.swirl_max = Some(non_negative("engine.swirl_max", s, "")?);
+    }
+
+    // [engine.search]
+    let se = &h.search;
+    let s = &mut case.search;
+    if let Some(v) = se.min {
+        s.sg_lo = non_negative("engine.search.min", v, "")?;
+    }
+    if let Some(v) = se.max {
+        s.sg_hi = v;
+    }
+    let lo = s.sg_lo;
+    s.sg_hi = check(
+        "engine.search.max",
+        s.sg_hi,
+        "",
+        |v| v > lo,
+        &format!("must be > engine.search.min = {lo}"),
+    )?;
+    if let Some(v) = se.guess {
+        s.sg_guess = v;
+    }
+    let hi = s.sg_hi;
+    s.sg_guess = check(
+        "engine.search.guess",
+        s.sg_guess,
+        "",
+        |v| v >= lo && v <= hi,
+        &format!("must be in [engine.search.min, engine.search.max] = [{lo}, {hi}]"),
+    )?;
+    if let Some(v) = se.tolerance {
+        s.residual_tol = check(
+            "engine.search.tolerance",
+            v,
+            "",
+            |v| v > 0.0 && v < 1.0,
+            "must be in (0, 1) (a fraction of a propellant load)",
+        )?;
+    }
+    if let Some(n) = se.max_iterations {
+        if n == 0 {
+            return Err(SimError::input(
+                "engine.search.max_iterations",
+                "0 is out of range: must be >= 1",
+            ));
+        }
+        s.max_iterations = n;
+    }
+
+    // [engine.sizing]
+    let z = &h.sizing;
+    let i = &mut case.sizing;
+    if let Some(v) = z.propellant_fraction {
+        i.propellant_mass_fraction = check(
+            "engine.sizing.propellant_fraction",
+            v,
+            "",
+            |v| v > 0.0 && v < 1.0,
+            "must be in (0, 1)",
+        )?;
+    }
+    if let Some(v) = z.swirl {
+        i.swirl_number = non_negative("engine.sizing.swirl", v, "")?;
+    }
+    if let Some(v) = z.thrust_to_weight {
+        i.thrust_to_weight = check(
+            "engine.sizing.thrust_to_weight",
+            v,
+            "",
+            |v| v > 1.0,
+            "must be > 1 (the rocket must lift off)",
+        )?;
+    }
+    if let Some(q) = &z.design_isp {
+        let f = "engine.sizing.design_isp";
+        i.design_isp_s = positive(f, q.si(f, Dim::Time)?, "s")?;
+    }
+    if let Some(v) = z.phi_in {
+        i.phi_in = check(
+            "engine.sizing.phi_in",
+            v,
+            "",
+            |v| v > 1.0,
+            "must be > 1 (the port must be wider than the throat)",
+        )?;
+    }
+    if let Some(q) = &z.go_max {
+        let f = "engine.sizing.go_max";
+        i.go_max_kg_m2_s = positive(f, q.si(f, Dim::MassFlux)?, "kg/(m2 s)")?;
+    }
+    if let Some(q) = &z.fuel_density {
+        let f = "engine.sizing.fuel_density";
+        i.fuel_density_kg_m3 = positive(f, q.si(f, Dim::Density)?, "kg/m3")?;
+    }
+    if let Some(q) = &z.oxidizer_density {
+        let f = "engine.sizing.oxidizer_density";
+        i.oxidizer_density_kg_m3 = positive(f, q.si(f, Dim::Density)?, "kg/m3")?;
+    }
+    if let Some(v) = z.expansion_ratio {
+        i.expansion_ratio = check(
+            "engine.sizing.expansion_ratio",
+            v,
+            "",
+            |v| v > 1.0,
+            "must be > 1 (a nozzle exit wider than its throat)",
+        )?;
+    }
+
+    // [engine.regression] (a0 in the paper's units, converted here, once)
+    let r = &h.regression;
+    let law = &mut i.regression;
+    if let Some(a0) = r.a0 {
+        law.a0_si = positive("engine.regression.a0", a0, "mm/s (Go in kg/(m2 s))")? * 1e-3;
+    }
+    if let Some(v) = r.n1 {
+        law.n1 = check(
+            "engine.regression.n1",
+            v,
+            "",
+            |v| v > 0.0 && v < 1.0,
+            "must be in (0, 1)",
+        )?;
+    }
+    if let Some(v) = r.n2 {
+        law.n2 = positive("engine.regression.n2", v, "")?;
+    }
+
+    // [engine.cstar], [engine.erosion], post-chamber
+    let c = &h.cstar;
+    let m = &mut case.models;
+    if let Some(v) = c.alpha {
+        m.cstar.alpha = non_negative("engine.cstar.alpha", v, "")?;
+    }
+    if let Some(v) = c.eta_inf {
+        m.cstar.eta_inf = check(
+            "engine.cstar.eta_inf",
+            v,
+            "",
+            |v| v > 0.0 && v <= 1.0,
+            "must be in (0, 1]",
+        )?;
+    }
+    if let Some(v) = c.k_bar {
+        m.cstar.k_bar = positive("engine.cstar.k_bar", v, "")?;
+    }
+    if let Some(q) = &c.tau_i {
+        let f = "engine.cstar.tau_i";
+        m.cstar.tau_i_s = positive(f, q.si(f, Dim::Time)?, "s")?;
+    }
+    let e = &h.erosion;
+    if let Some(q) = &e.wall_temperature {
+        let f = "engine.erosion.wall_temperature";
+        m.erosion.wall_temperature_k = positive(f, q.si(f, Dim::Temperature)?, "K")?;
+    }
+    if let Some(q) = &e.graphite_density {
+        let f = "engine.erosion.graphite_density";
+        m.erosion.graphite_density_kg_m3 = positive(f, q.si(f, Dim::Density)?, "kg/m3")?;
+    }
+    if let Some(v) = e.recovery_factor {
+        m.erosion.recovery_factor = positive("engine.erosion.recovery_factor", v, "")?;
+    }
+    if let Some(q) = &h.post_chamber_volume {
+        let f = "engine.post_chamber_volume";
+        m.post_chamber_volume_m3 = non_negative(f, q.si(f, Dim::Volume)?, "m3")?;
+    }
+    Ok(case)
+}

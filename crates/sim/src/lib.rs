@@ -1,0 +1,38 @@
+//! hyflight-sim: the library a hyflight user calls — case files and their schema, scenarios,
+//! trajectory tables, campaigns, the paper's reference numbers and whole-or-absent output files —
+//! over the model crates (`hyflight-thermo`, `hyflight-motor`, `hyflight-flight`). The `hyflight`
+//! binary and the Python package are thin shells over it.
+//!
+//! Fly a case file and print its apogee:
+//!
+//! ```
+//! # let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+//! # std::env::set_current_dir(&root).unwrap();
+//! use hyflight_sim::Scenario;
+//! let s = Scenario::load("cases/appendix_a.toml")?;
+//! let f = s.fly()?;
+//! println!("{}: apogee {:.1} km", s.name(), f.summary().apogee_m * 1e-3);
+//! # assert!(f.summary().apogee_m > 300e3);
+//! # Ok::<(), hyflight_sim::SimError>(())
+//! ```
+//!
+//! Change a value by its TOML path and fly again (`with_values`); run the paper's campaign
+//! ([`Campaign::paper`]) or a grid of your own ([`Campaign::grid`]); get a trajectory with the
+//! motor's channels on every powered row ([`Flight::trajectory`]).
+//!
+//! ## Reference
+//! docs/model.md (the model, section by section, with the paper's equation numbers).
+
+pub mod campaign;
+pub mod case;
+mod error;
+pub mod output;
+pub mod paper;
+pub mod scenario;
+pub mod trajectory;
+pub mod units;
+
+pub use campaign::{Campaign, CampaignResult};
+pub use error::{error_chain, SimError, SimResult};
+pub use scenario::{Flight, Flown, Scenario};
+pub use trajectory::Trajectory;
