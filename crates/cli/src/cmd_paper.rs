@@ -13,7 +13,7 @@ use hyflight_flight::cases::APPENDIX_A_K_CD;
 use hyflight_flight::control::ControlLaw;
 use hyflight_flight::hybrid_flight::{HybridFlight, OfControl};
 use hyflight_flight::share::IspShares;
-use hyflight_sim::campaign::{law_name, AppendixRun, CaseRun, GROSS_MASSES_KG, GROSS_OFS};
+use hyflight_sim::campaign::{self, law_name, AppendixRun, CaseRun, GROSS_MASSES_KG, GROSS_OFS};
 use hyflight_sim::{output, Campaign, SimError, Trajectory};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
@@ -38,6 +38,10 @@ pub struct Args {
     /// Gross masses to fly, kg or with a unit (default: the paper's 2100,700,233)
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     gross_mass: Vec<String>,
+    /// Write the campaign's case files (one TOML file per flight, as `hyflight simulate` reads
+    /// them) into this folder and stop, without flying (cases/paper/ is this output)
+    #[arg(long)]
+    write_cases: Option<PathBuf>,
     /// Gross O/F values to fly (default: the paper's 1.6,1.7,...,2.1)
     #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
     of: Vec<f64>,
@@ -88,6 +92,19 @@ pub fn run(a: Args) -> CliResult<()> {
         other => other.into(),
     })?;
     let k_cd = campaign.cases.first().map_or(APPENDIX_A_K_CD, |c| c.k_cd);
+    if let Some(dir) = &a.write_cases {
+        output::prepare_dir(dir)?;
+        for case in &campaign.cases {
+            let path = dir.join(format!("{}.toml", campaign::case_file_stem(case)));
+            output::write_text(&path, &campaign::case_file_text(case))?;
+        }
+        println!(
+            "hyflight paper: wrote {} case files into {}",
+            campaign.cases.len(),
+            dir.display()
+        );
+        return Ok(());
+    }
     // The destination is checked before the campaign spends its time, and cleared of an earlier
     // run's files (only what this command writes).
     output::prepare_dir(&a.out)?;

@@ -323,13 +323,13 @@ fn uncontrolled_with_given_swirl() {
     assert_eq!(s["hybrid"]["control"], "uncontrolled");
 }
 
-/// cases/paper/ is exactly what tools/cases/make_paper_cases.sh writes: 36 campaign flights and
-/// the two Appendix A copies (plus the README).
+/// cases/paper/ is exactly what `hyflight paper --write-cases` writes from the campaign's own
+/// data: its 36 flights (plus the README).
 #[test]
 fn paper_cases_match_their_generator() {
     let dir = scratch("generated");
-    let o = Command::new("sh")
-        .arg(repo().join("tools/cases/make_paper_cases.sh"))
+    let o = Command::new(env!("CARGO_BIN_EXE_hyflight"))
+        .args(["paper", "--write-cases"])
         .arg(&dir)
         .output()
         .unwrap();
@@ -339,7 +339,7 @@ fn paper_cases_match_their_generator() {
         .map(|e| e.unwrap().file_name().into_string().unwrap())
         .collect();
     names.sort();
-    assert_eq!(names.len(), 38, "{names:?}");
+    assert_eq!(names.len(), 36, "{names:?}");
     let mut flights = 0;
     for m in [2100, 700, 233] {
         for of in ["1.6", "1.7", "1.8", "1.9", "2.0", "2.1"] {
@@ -353,11 +353,13 @@ fn paper_cases_match_their_generator() {
     assert_eq!(flights, 36);
     for n in &names {
         let generated = std::fs::read_to_string(dir.join(n)).unwrap();
-        let committed = std::fs::read_to_string(repo().join("cases/paper").join(n))
-            .unwrap_or_else(|_| panic!("cases/paper/{n} missing: run the script"));
+        let committed =
+            std::fs::read_to_string(repo().join("cases/paper").join(n)).unwrap_or_else(|_| {
+                panic!("cases/paper/{n} missing: run hyflight paper --write-cases cases/paper")
+            });
         assert_eq!(
             generated, committed,
-            "cases/paper/{n} is stale: rerun the script"
+            "cases/paper/{n} is stale: rerun hyflight paper --write-cases cases/paper"
         );
     }
     let mut committed: Vec<String> = std::fs::read_dir(repo().join("cases/paper"))

@@ -407,6 +407,157 @@ impl CampaignResult {
     }
 }
 
+/// The case file of one of a campaign's hybrid cases, as `hyflight simulate` reads it: the case's
+/// own values written out, every default listed (commented) from the library's own values, so
+/// that the grid and the defaults are spelled once, in code.
+pub fn case_file_text(case: &HybridCase) -> String {
+    let z = &case.sizing;
+    let r = &z.regression;
+    let c = &case.models.cstar;
+    let e = &case.models.erosion;
+    let m = z.gross_mass_kg;
+    let of = z.of_ratio;
+    let control = case.control.name();
+    let stem = case_file_stem(case);
+    let (what, swirl_lines) = match case.control {
+        OfControl::Controlled => (
+            "O/F-controlled (A-SOFT): Sg set each step so that the chamber O/F equals the \
+             on-board O/F (Eq. 34)",
+            "# swirl_max = 30.0              # optional injector limit on Sg (none in the paper)"
+                .to_string(),
+        ),
+        OfControl::Uncontrolled => (
+            "O/F-uncontrolled (SOFT): constant Sg, searched so that both propellants run out \
+             together",
+            format!(
+                "# swirl = 3.69                  # a given constant Sg instead of the search\n\
+                 # [engine.search]                # the search: bracket of Sg and tolerance on the residual\n\
+                 # min = {}\n\
+                 # max = {}\n\
+                 # guess = {}                    # where the iteration starts\n\
+                 # tolerance = {:e}               # |ox left/ox load - fuel left/fuel load|\n\
+                 # max_iterations = {}",
+                fmt(case.search.sg_lo),
+                fmt(case.search.sg_hi),
+                case.search.sg_guess,
+                case.search.residual_tol,
+                case.search.max_iterations
+            ),
+        ),
+    };
+    format!(
+        r#"# The paper's campaign (§V-VI, docs/model.md §12): {m} kg, gross O/F {of}, {control}.
+# {what}.
+# Written by `hyflight paper --write-cases cases/paper` from the campaign's own data: edit the
+# code (hyflight_sim::campaign), not this file.
+#
+# Run: hyflight simulate cases/paper/{stem}.toml --out out/{stem}
+
+name = "{stem}"
+description = "Paper campaign: {m} kg, gross O/F {of}, {control}"
+
+[engine]
+type = "hybrid"
+gross_mass = "{m} kg"
+of = {of}
+control = "{control}"
+{swirl_lines}
+# post_chamber_volume = "{pcv} m3"  # none in the conceptual design
+
+# Sizing (§IV.A, docs/model.md §7); these are the defaults:
+# [engine.sizing]
+# propellant_fraction = {pf}
+# swirl = {sg}                    # Sg at lift-off the vehicle is sized with (both control types)
+# thrust_to_weight = {tw}
+# design_isp = "{isp} s"
+# phi_in = {phi}
+# go_max = "{go} kg/m2s"
+# fuel_density = "{rf} kg/m3"     # a substitute: the paper does not give the wax density
+# oxidizer_density = "{ro} kg/m3"
+# expansion_ratio = {eps}
+# [engine.regression]            # rdot = a0 Go^n1 (1 + Sg^2)^n2, a0 in mm/s with Go in kg/(m2 s)
+# a0 = {a0}                   # exp(-2.22)
+# n1 = {n1}
+# n2 = {n2}
+# [engine.cstar]                 # Eq. 13-14
+# alpha = {alpha:e}
+# eta_inf = {eta}
+# k_bar = {kbar}
+# tau_i = "{tau} ms"
+# [engine.erosion]               # graphite throat (§III.C)
+# wall_temperature = "{tw_k} K"
+# graphite_density = "{rg} kg/m3"
+# recovery_factor = {rec}
+
+# [drag]                         # default for a hybrid rocket: the docs/model.md §8 table scaled
+# k_cd = {kcd}            # by the Appendix A fit hyflight_flight::cases::APPENDIX_A_K_CD
+                                 # (as in hyflight paper); give k_cd to fly another scale
+
+[throttle]
+law = "{law}"                        # throttle law ({law}), Eq. 30-31
+delta = {delta:e}
+
+[simulation]
+dt = "{dt} ms"
+max_time = "{tmax} s"
+"#,
+        pcv = fmtq(case.models.post_chamber_volume_m3),
+        pf = z.propellant_mass_fraction,
+        sg = fmt(z.swirl_number),
+        tw = fmt(z.thrust_to_weight),
+        isp = fmtq(z.design_isp_s),
+        phi = fmt(z.phi_in),
+        go = fmtq(z.go_max_kg_m2_s),
+        rf = fmtq(z.fuel_density_kg_m3),
+        ro = fmtq(z.oxidizer_density_kg_m3),
+        eps = fmt(z.expansion_ratio),
+        a0 = (r.a0_si * 1e3 * 1e5).round() / 1e5,
+        n1 = fmt3(r.n1),
+        n2 = fmt3(r.n2),
+        alpha = c.alpha,
+        eta = c.eta_inf,
+        kbar = c.k_bar,
+        tau = fmtq(c.tau_i_s * 1e3),
+        tw_k = fmtq(e.wall_temperature_k),
+        rg = fmtq(e.graphite_density_kg_m3),
+        rec = e.recovery_factor,
+        kcd = case.k_cd,
+        law = law_name(case.config.law),
+        delta = case.config.delta,
+        dt = fmtq(case.config.dt_s * 1e3),
+        tmax = fmtq(case.config.max_time_s),
+    )
+}
+
+/// `1.0` for whole numbers, else the shortest form.
+fn fmt(v: f64) -> String {
+    if v == v.trunc() && v.abs() < 1e15 {
+        format!("{v:.1}")
+    } else {
+        format!("{v}")
+    }
+}
+
+/// A quantity's number before its unit: the shortest form (`280`, `0.01`).
+fn fmtq(v: f64) -> String {
+    format!("{v}")
+}
+
+/// Three decimals (the paper's exponents).
+fn fmt3(v: f64) -> String {
+    format!("{v:.3}")
+}
+
+/// The file stem of a campaign case: `m2100_of1.9_controlled`.
+pub fn case_file_stem(case: &HybridCase) -> String {
+    format!(
+        "m{}_of{:.1}_{}",
+        case.sizing.gross_mass_kg,
+        case.sizing.of_ratio,
+        case.control.name()
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
