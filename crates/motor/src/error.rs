@@ -40,6 +40,24 @@ pub enum MotorError {
         name: &'static str,
         needed_by: &'static str,
     },
+    /// A nitrous-oxide state outside the range of its equation of state or of a solver.
+    #[error("N2O {quantity} = {value} is out of range: {bound}")]
+    FluidOutOfRange {
+        quantity: &'static str,
+        value: f64,
+        bound: String,
+    },
+    /// A tank fill whose liquid would not fit in the tank.
+    #[error(
+        "tank overfilled: {mass_kg} kg of N2O at {t_k} K needs {needed_m3:.6} m³ as saturated \
+         liquid, the tank holds {volume_m3:.6} m³"
+    )]
+    TankOverfilled {
+        mass_kg: f64,
+        t_k: f64,
+        needed_m3: f64,
+        volume_m3: f64,
+    },
 }
 
 /// Result of a motor computation.

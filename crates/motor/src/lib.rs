@@ -40,6 +40,7 @@ mod solve;
 pub mod chamber;
 pub mod cstar;
 pub mod erosion;
+pub mod fluid;
 pub mod motor;
 pub mod of_control;
 pub mod regression;
