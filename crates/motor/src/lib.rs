@@ -41,10 +41,12 @@ pub mod chamber;
 pub mod cstar;
 pub mod erosion;
 pub mod fluid;
+pub mod injector;
 pub mod motor;
 pub mod of_control;
 pub mod regression;
 pub mod separation;
+pub mod tank;
 
 pub use error::{MotorError, MotorResult};
 pub use motor::{
