@@ -237,11 +237,15 @@ fn two_phase_rho_u(rho: f64, u: f64, t0: f64) -> MotorResult<Option<FluidState>>
             0.5 * (lo + hi)
         };
         let dt = t_new - t;
-        if (newton - t).abs() < 1e-10 * t {
+        if (newton - t).abs() < 1e-6 * t {
+            // Quadratic convergence: after this step the error in T is ~1e-12 T. One more
+            // saturation solve, warm-started by the slopes (one or two Newton steps).
+            let sat = saturation::at_t_from(t_new, l.rho_kg_m3 + drl * dt, g.rho_kg_m3 + drv * dt)?;
+            let (vl, vv) = (1.0 / sat.liquid.rho_kg_m3, 1.0 / sat.vapour.rho_kg_m3);
+            let x = (v - vl) / (vv - vl);
             if !(-1e-9..=1.0 + 1e-9).contains(&x) {
                 return Ok(None);
             }
-            // |ΔT| < 1e-10 T: this saturation state is the answer.
             return Ok(Some(FluidState::two_phase(sat, x.clamp(0.0, 1.0))));
         }
         if hi - lo < 1e-10 * t {
@@ -250,7 +254,12 @@ fn two_phase_rho_u(rho: f64, u: f64, t0: f64) -> MotorResult<Option<FluidState>>
         }
         let (rl0, rv0) = (l.rho_kg_m3 + drl * dt, g.rho_kg_m3 + drv * dt);
         t = t_new;
-        sat = saturation::at_t_from(t, rl0, rv0)?;
+        // The first-order prediction is a good start for small steps only.
+        sat = if dt.abs() < 2.0 {
+            saturation::at_t_from(t, rl0, rv0)?
+        } else {
+            saturation::at_t(t)?
+        };
     }
     // The mixture energy at T_SAT_MAX is still below u: not two-phase below the critical point.
     if lo >= T_SAT_MAX - 1e-6 {

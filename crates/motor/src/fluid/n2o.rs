@@ -223,19 +223,20 @@ pub fn props(rho_kg_m3: f64, t_k: f64) -> MotorResult<Props> {
 
 /// [`props`] without range checks, for solvers that already hold τ^t_k.
 pub(crate) fn props_unchecked(rho: f64, tp: &TauPowers, t_k: f64) -> Props {
-    let delta = rho / RHO_CRIT;
-    let r = residual(delta, tp);
-    let (a0, a0t, a0tt) = ideal(tp.tau);
-    props_from(rho, t_k, delta, &r, (a0 + delta.ln(), a0t, a0tt))
+    props_with_ideal(rho, tp, t_k, ideal(tp.tau))
 }
 
-pub(crate) fn props_from(
+/// [`props_unchecked`] with the ideal-gas part at this τ already computed (it does not depend
+/// on density except for ln δ).
+pub(crate) fn props_with_ideal(
     rho: f64,
+    tp: &TauPowers,
     t_k: f64,
-    _delta: f64,
-    r: &Residual,
     (a0, a0t, a0tt): (f64, f64, f64),
 ) -> Props {
+    let delta = rho / RHO_CRIT;
+    let r = residual(delta, tp);
+    let a0 = a0 + delta.ln();
     let rt = R * t_k;
     let z = 1.0 + r.d;
     let p = rho * rt * z;

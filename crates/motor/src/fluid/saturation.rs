@@ -128,14 +128,14 @@ pub fn at_t_from(t_k: f64, rho_l: f64, rho_v: f64) -> MotorResult<Saturation> {
     if !(t_k.is_finite() && (T_TRIPLE..=T_SAT_MAX).contains(&t_k)) {
         return Err(range_error(t_k));
     }
-    let (al, av) = densities_ancillary(t_k);
     // Fall back on the ancillary start if the guess is not a plausible pair.
-    let ok = rho_l.is_finite() && rho_v.is_finite() && rho_v > 0.0 && rho_l > rho_v;
-    let (rl, rv) = if ok && (rho_l / al - 1.0).abs() < 0.05 && (rho_v / av - 1.0).abs() < 0.2 {
-        (rho_l, rho_v)
-    } else {
-        (al, av)
-    };
+    let ok = rho_l.is_finite() && rho_v.is_finite() && rho_v > 0.0 && rho_l > 1.05 * rho_v;
+    if ok {
+        if let Ok(s) = solve(t_k, rho_l, rho_v) {
+            return Ok(s);
+        }
+    }
+    let (rl, rv) = densities_ancillary(t_k);
     solve(t_k, rl, rv)
 }
 
@@ -168,9 +168,11 @@ fn solve(t_k: f64, rho_l0: f64, rho_v0: f64) -> MotorResult<Saturation> {
         dl += lam * step_l;
         dv += lam * step_v;
         last = (step_l / dl).abs().max((step_v / dv).abs());
-        if last < 1e-10 {
-            let liquid = n2o::props_unchecked(dl * RHO_CRIT, &tp, t_k);
-            let vapour = n2o::props_unchecked(dv * RHO_CRIT, &tp, t_k);
+        // Quadratic convergence: after a relative step below 1e-8 the error is ~1e-16.
+        if last < 1e-8 && lam == 1.0 {
+            let ideal = n2o::ideal(tp.tau);
+            let liquid = n2o::props_with_ideal(dl * RHO_CRIT, &tp, t_k, ideal);
+            let vapour = n2o::props_with_ideal(dv * RHO_CRIT, &tp, t_k, ideal);
             if (dl / dv - 1.0).abs() < 1e-6 {
                 break; // collapsed onto the trivial solution
             }
