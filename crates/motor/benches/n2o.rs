@@ -1,6 +1,6 @@
 //! N2O property solves as a tank model calls them every motor step: the saturation solve, the
-//! (ρ, u) tank-state solve (cold and warm-started from a temperature 0.05 K off, as one 10 ms
-//! blowdown step moves it), a full tank step, and an injector flow.
+//! (ρ, u) tank-state solve (cold, warm-started from a temperature 0.05 K off, and from the previous
+//! step's saturation state, as one 10 ms blowdown step moves it), a full tank step, and an injector flow.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use hyflight_motor::fluid::{flash, saturation, FluidState};
@@ -19,6 +19,13 @@ fn n2o(c: &mut Criterion) {
     g.bench_function("tank_state_rho_u_warm", |b| {
         b.iter(|| {
             flash::from_rho_u(black_box(st.rho_kg_m3), black_box(st.u_j_kg), Some(285.05)).unwrap()
+        })
+    });
+    // As the tank calls it: started from the previous step's saturation state.
+    let prev = FluidState::two_phase(saturation::at_t(285.05).unwrap(), 0.0501);
+    g.bench_function("tank_state_rho_u_near_previous", |b| {
+        b.iter(|| {
+            flash::from_rho_u_near(black_box(st.rho_kg_m3), black_box(st.u_j_kg), &prev).unwrap()
         })
     });
     let tank = Tank::new(

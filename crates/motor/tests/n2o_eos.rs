@@ -296,6 +296,10 @@ proptest! {
             prop_assert!((s.t_k - tk).abs() < 1e-6 * tk, "T {} vs {}", s.t_k, tk);
             prop_assert!((s.quality.unwrap() - x).abs() < 1e-6);
         }
+        // Started from a neighbouring state's saturation densities (the tank's warm start).
+        let near = flash::FluidState::two_phase(saturation::at_t((tk + off / 40.0).clamp(183.0, 309.0)).unwrap(), 0.5);
+        let s = flash::from_rho_u_near(st.rho_kg_m3, st.u_j_kg, &near).unwrap();
+        prop_assert!((s.t_k - tk).abs() < 1e-6 * tk, "near: T {} vs {}", s.t_k, tk);
     }
 
     /// (ρ, u) inverts (ρ, T) for single-phase states outside the dome.

@@ -200,19 +200,34 @@ pub fn from_rho_u(rho_kg_m3: f64, u_j_kg: f64, t_guess: Option<f64>) -> MotorRes
         });
     }
     let t0 = t_guess.unwrap_or(270.0).clamp(T_TRIPLE, T_SAT_MAX);
-    if let Some(s) = two_phase_rho_u(rho_kg_m3, u_j_kg, t0)? {
+    if let Some(s) = two_phase_rho_u(rho_kg_m3, u_j_kg, saturation::at_t(t0)?)? {
         return Ok(s);
     }
     let t1 = t_guess.unwrap_or(300.0).clamp(T_TRIPLE, T_MAX);
     single_rho_u(rho_kg_m3, u_j_kg, t1)
 }
 
+/// [`from_rho_u`] warm-started from a nearby state `prev` (a tank's previous step): its
+/// saturation densities start the iteration, so a small change costs two or three saturation
+/// Newton steps.
+pub fn from_rho_u_near(rho_kg_m3: f64, u_j_kg: f64, prev: &FluidState) -> MotorResult<FluidState> {
+    match &prev.saturation {
+        Some(sat) if rho_kg_m3.is_finite() && rho_kg_m3 > 0.0 && u_j_kg.is_finite() => {
+            if let Some(s) = two_phase_rho_u(rho_kg_m3, u_j_kg, *sat)? {
+                return Ok(s);
+            }
+            single_rho_u(rho_kg_m3, u_j_kg, prev.t_k)
+        }
+        _ => from_rho_u(rho_kg_m3, u_j_kg, Some(prev.t_k)),
+    }
+}
+
 /// Newton on T for the mixture energy at fixed bulk density; `Ok(None)` if the state is not
 /// two-phase (quality outside [0, 1] or above the saturation range).
-fn two_phase_rho_u(rho: f64, u: f64, t0: f64) -> MotorResult<Option<FluidState>> {
+fn two_phase_rho_u(rho: f64, u: f64, start: Saturation) -> MotorResult<Option<FluidState>> {
     let v = 1.0 / rho;
-    let mut t = t0;
-    let mut sat = saturation::at_t(t)?;
+    let mut t = start.t_k;
+    let mut sat = start;
     let (mut lo, mut hi) = (T_TRIPLE, T_SAT_MAX);
     for _ in 0..60 {
         let (l, g) = (&sat.liquid, &sat.vapour);

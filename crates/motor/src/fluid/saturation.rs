@@ -50,24 +50,28 @@ const RV_N: [f64; 6] = [
 ];
 const RV_T: [f64; 6] = [0.428, 2.405, 3.115, 4.433, 8.312, 8.395];
 
-fn series(n: &[f64; 6], t: &[f64; 6], theta: f64) -> f64 {
+/// Σ n_i θ^t_i, with θ^t = exp(t ln θ) from one logarithm.
+fn series(n: &[f64; 6], t: &[f64; 6], ln_theta: f64) -> f64 {
     n.iter()
         .zip(t.iter())
-        .map(|(n, t)| n * theta.powf(*t))
+        .map(|(n, t)| n * (t * ln_theta).exp())
         .sum()
+}
+
+fn ln_theta(t_k: f64) -> f64 {
+    (1.0 - t_k / T_CRIT).max(1e-300).ln()
 }
 
 /// Ancillary estimate of the saturation pressure (Pa); within 0.01 % of the EOS.
 pub fn p_sat_ancillary(t_k: f64) -> f64 {
-    let theta = 1.0 - t_k / T_CRIT;
-    P_CRIT * (T_CRIT / t_k * series(&PS_N, &PS_T, theta)).exp()
+    P_CRIT * (T_CRIT / t_k * series(&PS_N, &PS_T, ln_theta(t_k))).exp()
 }
 
 /// Ancillary estimates of (ρ′, ρ″) (kg/m³); within about 1 % of the EOS.
 pub fn densities_ancillary(t_k: f64) -> (f64, f64) {
-    let theta = 1.0 - t_k / T_CRIT;
-    let rl = RHO_CRIT * (1.0 + series(&RL_N, &RL_T, theta));
-    let rv = RHO_CRIT * (T_CRIT / t_k * series(&RV_N, &RV_T, theta)).exp();
+    let lt = ln_theta(t_k);
+    let rl = RHO_CRIT * (1.0 + series(&RL_N, &RL_T, lt));
+    let rv = RHO_CRIT * (T_CRIT / t_k * series(&RV_N, &RV_T, lt)).exp();
     (rl, rv)
 }
 
