@@ -227,18 +227,14 @@ impl Tank {
         }
         let (m0, v) = (self.state.mass_kg, self.state.volume_m3);
         let m1 = m0 - dm;
-        let t0 = Some(self.state.t_k());
-        let predictor = Tank::from_contents(
-            v,
-            m1,
-            self.state.energy_j - dm * r1.h_out_j_kg,
-            self.state.dry,
-            t0,
-        )?;
-        let h2 = predictor.state.h_out_j_kg();
+        // Both solves start from the nearest known saturation state.
+        let e_p = self.state.energy_j - dm * r1.h_out_j_kg;
+        let fluid_p = flash::from_rho_u_near(m1 / v, e_p / m1, &self.state.fluid)?;
+        let predictor = TankState::from_fluid(m1, v, fluid_p, self.state.dry);
+        let h2 = predictor.h_out_j_kg();
         let h = 0.5 * (r1.h_out_j_kg + h2);
         let e1 = self.state.energy_j - dm * h;
-        let fluid = flash::from_rho_u(m1 / v, e1 / m1, Some(predictor.state.t_k()))?;
+        let fluid = flash::from_rho_u_near(m1 / v, e1 / m1, &predictor.fluid)?;
         let mut next = TankState::from_fluid(m1, v, fluid, self.state.dry);
         next.energy_j = e1; // exactly what the balance says (m u rounds)
         self.state = next;
