@@ -127,7 +127,7 @@ fn val_coolprop_rho_u_tank_states() {
             match s.quality {
                 Some(x) => assert!((x - q).abs() < 1e-7, "quality {x} vs {q} at {at}"),
                 None => assert!(
-                    q < 0.0 || q == 0.0 || q == 1.0,
+                    q <= 0.0 || q == 1.0,
                     "single phase at {at}, CoolProp q = {q}"
                 ),
             }

@@ -192,7 +192,7 @@ fn isentropic_vapour_blowdown_entropy_constant() {
 #[test]
 fn step_errors_leave_the_state() {
     let mut t = small_tank();
-    let before = t.state().clone();
+    let before = *t.state();
     let e = t.step(1000.0, 1.0).unwrap_err();
     assert!(e.to_string().contains("kg left in the tank"), "{e}");
     assert!(t.step(-1.0, 0.01).is_err());
