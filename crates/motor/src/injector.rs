@@ -28,6 +28,7 @@
 
 use crate::error::{positive, MotorError, MotorResult};
 use crate::fluid::flash::{self, FluidState};
+use crate::fluid::n2o::T_TRIPLE;
 use crate::fluid::saturation::{self, Saturation, T_SAT_MAX};
 
 /// The fluid upstream of the injector.
@@ -161,25 +162,113 @@ pub fn hem_flux(up: &Upstream, p2_pa: f64) -> MotorResult<f64> {
     Ok(s2.rho_kg_m3 * (2.0 * (up.h_j_kg - s2.h_j_kg)).max(0.0).sqrt())
 }
 
-/// The HEM flux maximised over p_c ≤ p₂ < p₁ by golden-section search: (G, p₂ at the maximum).
+/// The HEM flux maximised over p_c ≤ p₂ < p₁: (G, p₂ at the maximum).
+///
+/// For a liquid upstream the expansion stays liquid (G grows as p₂ falls) down to the onset
+/// pressure p_σ(T_on), s′(T_on) = s₁, so the maximum lies on the two-phase part: a
+/// golden-section search over the exit temperature T₂ ∈ [T_σ(p_c), T_on], each point one
+/// warm-started saturation solve. For a vapour upstream, golden-section search over p₂ with
+/// (p, s) flashes.
 pub fn hem_choked_flux(up: &Upstream, p_c_pa: f64) -> MotorResult<(f64, f64)> {
-    const PHI: f64 = 0.618_033_988_749_894_8;
+    if !up.liquid || up.t_k > T_SAT_MAX {
+        return hem_choked_flux_p(up, p_c_pa);
+    }
+    let on = onset(up)?;
+    if p_c_pa >= on.p_pa {
+        // No flashing down to p_c: single-phase liquid all the way, peak at p_c.
+        return Ok((hem_flux(up, p_c_pa)?, p_c_pa));
+    }
+    let end = saturation::at_p(p_c_pa)?;
+    let mut prev = on;
+    let mut flux = |t_k: f64| -> MotorResult<(f64, f64)> {
+        let sat = saturation::at_t_from(t_k, prev.liquid.rho_kg_m3, prev.vapour.rho_kg_m3)?;
+        prev = sat;
+        Ok((hem_flux_sat(up, &sat), sat.p_pa))
+    };
+    let (mut a, mut b) = (end.t_k, on.t_k);
+    let mut c = b - GOLDEN * (b - a);
+    let mut d = a + GOLDEN * (b - a);
+    let (mut fc, mut fd) = (flux(c)?, flux(d)?);
+    while b - a > 1e-8 * on.t_k {
+        if fc.0 > fd.0 {
+            b = d;
+            d = c;
+            fd = fc;
+            c = b - GOLDEN * (b - a);
+            fc = flux(c)?;
+        } else {
+            a = c;
+            c = d;
+            fc = fd;
+            d = a + GOLDEN * (b - a);
+            fd = flux(d)?;
+        }
+    }
+    let g_end = hem_flux_sat(up, &end);
+    let best = if fc.0 > fd.0 { fc } else { fd };
+    Ok(if g_end >= best.0 {
+        (g_end, p_c_pa)
+    } else {
+        best
+    })
+}
+
+const GOLDEN: f64 = 0.618_033_988_749_894_8;
+
+/// HEM flux at the saturation state `sat` on the isentrope s = s₁ (quality from s).
+fn hem_flux_sat(up: &Upstream, sat: &Saturation) -> f64 {
+    let (l, v) = (&sat.liquid, &sat.vapour);
+    let x = ((up.s_j_kg_k - l.s_j_kg_k) / (v.s_j_kg_k - l.s_j_kg_k)).clamp(0.0, 1.0);
+    let h2 = l.h_j_kg + x * (v.h_j_kg - l.h_j_kg);
+    let rho2 = 1.0 / (1.0 / l.rho_kg_m3 + x * (1.0 / v.rho_kg_m3 - 1.0 / l.rho_kg_m3));
+    rho2 * (2.0 * (up.h_j_kg - h2)).max(0.0).sqrt()
+}
+
+/// The saturation state where the isentrope s = s₁ of a liquid upstream meets the saturated
+/// liquid line: Newton on s′(T) = s₁ with ds′/dT = c_v/T − (∂p/∂T)_ρ (dρ′/dT)/ρ′².
+fn onset(up: &Upstream) -> MotorResult<Saturation> {
+    let mut sat = saturation::at_t(up.t_k)?;
+    if up.p_vap_pa == Some(up.p_pa) {
+        return Ok(sat); // saturated upstream: flashing starts at once
+    }
+    for _ in 0..30 {
+        let l = &sat.liquid;
+        let (drl, _) = sat.drho_dt();
+        let ds = l.cv_j_kg_k / l.t_k - l.dp_dt_rho * drl / (l.rho_kg_m3 * l.rho_kg_m3);
+        let dt = (l.s_j_kg_k - up.s_j_kg_k) / ds;
+        let t = (sat.t_k - dt).clamp(T_TRIPLE, T_SAT_MAX);
+        sat = saturation::at_t_from(t, l.rho_kg_m3 + drl * (t - sat.t_k), sat.vapour.rho_kg_m3)?;
+        if dt.abs() < 1e-9 * t {
+            return Ok(sat);
+        }
+    }
+    Err(MotorError::NotConverged {
+        what: "HEM flashing onset s′(T) = s₁",
+        iterations: 30,
+        residual: (sat.liquid.s_j_kg_k - up.s_j_kg_k).abs(),
+        tolerance: 1e-9,
+        context: format!("upstream p = {} Pa, T = {} K", up.p_pa, up.t_k),
+    })
+}
+
+/// Golden-section search of the HEM flux over p₂ ∈ [p_c, p₁) with (p, s) flashes.
+fn hem_choked_flux_p(up: &Upstream, p_c_pa: f64) -> MotorResult<(f64, f64)> {
     let (mut a, mut b) = (p_c_pa, up.p_pa);
-    let mut c = b - PHI * (b - a);
-    let mut d = a + PHI * (b - a);
+    let mut c = b - GOLDEN * (b - a);
+    let mut d = a + GOLDEN * (b - a);
     let (mut gc, mut gd) = (hem_flux(up, c)?, hem_flux(up, d)?);
     while b - a > 1e-7 * up.p_pa {
         if gc > gd {
             b = d;
             d = c;
             gd = gc;
-            c = b - PHI * (b - a);
+            c = b - GOLDEN * (b - a);
             gc = hem_flux(up, c)?;
         } else {
             a = c;
             c = d;
             gc = gd;
-            d = a + PHI * (b - a);
+            d = a + GOLDEN * (b - a);
             gd = hem_flux(up, d)?;
         }
     }

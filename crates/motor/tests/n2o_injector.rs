@@ -169,3 +169,34 @@ fn injector_constructor_checks_ranges() {
     let e = Injector::new(0.6, 0.0, InjectorModel::Spi).unwrap_err();
     assert!(e.to_string().contains("injector area_m2"), "{e}");
 }
+
+/// Without flashing (p_c above the onset pressure of a compressed liquid) the isentropic
+/// expansion stays liquid and HEM is the incompressible flux to within the liquid's
+/// isentropic compressibility.
+#[test]
+fn hem_is_spi_without_flashing() {
+    let up = Upstream::compressed_liquid(6e6, 260.0).unwrap();
+    let pv = saturation::at_t(260.0).unwrap().p_pa;
+    let pc = 1.2 * pv;
+    let hem = Injector::new(1.0, 1.0, InjectorModel::Hem)
+        .unwrap()
+        .flow(&up, pc)
+        .unwrap();
+    assert!(!hem.choked);
+    let spi = injector::spi_flux(&up, pc);
+    // The exit density is lower by about Δp/(ρ w²) (isentropic compressibility), which lowers
+    // the HEM flux by less than that.
+    let w = hyflight_motor::fluid::flash::props_pt(6e6, 260.0)
+        .unwrap()
+        .w_m_s;
+    let compress = (up.p_pa - pc) / (up.rho_kg_m3 * w * w);
+    let ratio = hem.mass_flux_kg_m2_s / spi;
+    assert!(
+        ratio < 1.0 && 1.0 - ratio < compress,
+        "{ratio}, Δp/(ρw²) = {compress}"
+    );
+    assert!(
+        1.0 - ratio > 0.1 * compress,
+        "{ratio}, Δp/(ρw²) = {compress}"
+    );
+}
