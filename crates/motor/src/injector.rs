@@ -17,10 +17,9 @@
 //!
 //! ## Reference
 //! J. Dyer, G. Zilliac, A. Sadhwani, A. Karabeyoglu, B. Cantwell, "Modeling Feed System Flow
-//! Physics for Self-Pressurizing Propellants", AIAA 2007-5702, Eq. (1)–(3) and the NHNE blend
-//! (their Eq. 8–9); restated in B. S. Waxman, "An Investigation of Injectors for Use with
-//! High Vapor Pressure Propellants", Stanford PhD thesis (2014), ch. 2. Properties from
-//! [`crate::fluid`].
+//! Physics for Self-Pressurizing Propellants", AIAA 2007-5702 (SPI, HEM and the NHNE blend with
+//! κ as above); restated in B. S. Waxman's Stanford PhD thesis on injectors for high vapour
+//! pressure propellants (2014). Properties from [`crate::fluid`].
 //!
 //! **Warning**: C_d is an input, not predicted. For a vapour (dry-tank) upstream only HEM is
 //! physical (it is then isentropic compressible gas flow); SPI with gas density is kept as given,

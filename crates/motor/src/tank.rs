@@ -16,8 +16,8 @@
 //! ## Reference
 //! The equilibrium blowdown model of J. E. Zimmerman, B. S. Waxman, B. J. Cantwell,
 //! G. G. Zilliac, "Review and Evaluation of Models for Self-Pressurizing Propellant Tank
-//! Dynamics", AIAA 2013-4045, §II.A (equilibrium model), with the real-fluid properties of
-//! [`crate::fluid`] in place of its property fits.
+//! Dynamics", AIAA 2013-4045 (the equilibrium model), with the real-fluid properties of
+//! [`crate::fluid`] in place of property fits.
 //!
 //! **Warning**: no ullage pressurant (helium, nitrogen): the only gas is N2O vapour. No heat
 //! exchange with the tank walls, no non-equilibrium (the measured tank pressure of a fast blowdown

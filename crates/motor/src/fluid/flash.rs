@@ -9,7 +9,7 @@
 //!
 //! ## Reference
 //! Mixture rules and derivative identities: Span, *Multiparameter Equations of State* (2000),
-//! §3.3; the equation of state of [`super::n2o`].
+//! ch. 3; the equation of state of [`super::n2o`].
 //!
 //! **Warning**: the equilibrium (homogeneous) two-phase model: no metastable liquid, no
 //! stratification; the critical region within 0.02 K of T_c is not resolved.

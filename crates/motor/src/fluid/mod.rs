@@ -9,7 +9,7 @@
 //!
 //! ## Reference
 //! E. W. Lemmon, R. Span, "Short Fundamental Equations of State for 20 Industrial Fluids",
-//! J. Chem. Eng. Data 51 (2006) 785–850, nitrous oxide (Table 6 and Eq. 2–5 there); checked
+//! J. Chem. Eng. Data 51 (2006) 785–850, the nitrous oxide equation; checked
 //! against CoolProp's HEOS backend in `tests/n2o_eos.rs` (data: `tests/data/n2o_coolprop.md`).
 
 pub mod flash;

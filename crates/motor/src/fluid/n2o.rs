@@ -8,12 +8,13 @@
 //! w² = RT [1 + 2δαʳ_δ + δ²αʳ_δδ − (1 + δαʳ_δ − δταʳ_δτ)² / (τ²(α⁰_ττ + αʳ_ττ))].
 //!
 //! ## Reference
-//! Lemmon & Span, J. Chem. Eng. Data 51 (2006) 785: Eq. (2)–(5) for the functional form, Table 6
-//! for nitrous oxide (T_c = 309.52 K, ρ_c = 10.27 mol/dm³, M = 44.0128 g/mol, R = 8.314472
-//! J/(mol K), triple point 182.33 K). The coefficients below are the paper's as carried in
-//! CoolProp's fluid file `NitrousOxide.json` (CoolProp 8.1.0), including the offsets a₁ = −4.4262736272, a₂ = 4.3120475243
-//! CoolProp uses for its default reference state, so that h and s match CoolProp directly.
-//! Property relations: Span, *Multiparameter Equations of State* (Springer 2000), Table 3.1.
+//! Lemmon & Span, J. Chem. Eng. Data 51 (2006) 785: the functional form of their short
+//! equations and the nitrous oxide coefficients (T_c = 309.52 K, ρ_c = 10.27 mol/dm³,
+//! p_c = 7.245 MPa, M = 44.0128 g/mol, R = 8.314472 J/(mol K), triple point 182.33 K). The
+//! coefficients below are the paper's as carried in CoolProp's fluid file `NitrousOxide.json`
+//! (CoolProp 8.1.0), including the offsets a₁ = −4.4262736272, a₂ = 4.3120475243 that CoolProp
+//! uses for its default reference state, so that h and s match CoolProp directly. Property
+//! relations: R. Span, *Multiparameter Equations of State* (Springer 2000), ch. 3.
 //!
 //! **Warning**: valid 182.33 K ≤ T ≤ 525 K, p ≤ 50 MPa (the paper's range). Inside the
 //! two-phase dome a single-phase (ρ, T) evaluation is a metastable or unstable extension of the
@@ -40,7 +41,7 @@ pub const P_MAX: f64 = 50e6;
 /// Largest density accepted (kg/m³): above the compressed liquid at the triple point and 50 MPa.
 pub const RHO_MAX: f64 = 1_400.0;
 
-/// Coefficients n_k of αʳ (Lemmon & Span 2006, Table 6, nitrous oxide).
+/// Coefficients n_k of αʳ (Lemmon & Span 2006, nitrous oxide).
 const N: [f64; 12] = [
     0.88045,
     -2.4235,
@@ -55,7 +56,7 @@ const N: [f64; 12] = [
     -0.04281,
     -0.023038,
 ];
-/// Density exponents d_k (the common form of the paper's short equations, Eq. 4).
+/// Density exponents d_k (the common form of the paper's short equations).
 const D: [i32; 12] = [1, 1, 1, 3, 7, 1, 2, 5, 1, 1, 4, 2];
 /// Temperature exponents t_k, as multiples of 1/8 (t_k = T8_k / 8).
 const T8: [i32; 12] = [2, 10, 12, 2, 7, 19, 16, 17, 28, 52, 38, 100];

@@ -8,7 +8,8 @@
 //!
 //! ## Reference
 //! Newton form: K. Akasaka, "A Reliable and Useful Method to Determine the Saturation State from
-//! Helmholtz Energy Equations of State", J. Thermal Sci. Tech. 3 (2008) 442, Eq. (18)–(21).
+//! Helmholtz Energy Equations of State", J. Thermal Sci. Tech. 3 (2008) 442 (Newton on the two
+//! reduced densities with the J, K functions above).
 //! Ancillary starts: the fits p_σ = p_c exp((T_c/T) Σ n_i θ^t_i), ρ′ = ρ_c (1 + Σ n_i θ^t_i),
 //! ρ″ = ρ_c exp((T_c/T) Σ n_i θ^t_i), θ = 1 − T/T_c, coefficients from CoolProp's
 //! `NitrousOxide.json` (8.1.0, "ANCILLARIES"); only the starting point depends on them.
