@@ -198,3 +198,34 @@ fn step_errors_leave_the_state() {
     assert!(t.step(-1.0, 0.01).is_err());
     assert_eq!(*t.state(), before);
 }
+
+/// Through both phases: once the liquid is gone, the vapour left follows an isentrope, and
+/// mass and energy stay conserved over the whole run.
+#[test]
+fn after_liquid_runs_out_the_gas_follows_the_adiabat() {
+    let mut t = small_tank();
+    let (m0, u0) = (t.state().mass_kg, t.state().energy_j);
+    let (mut m_out, mut e_out) = (0.0, 0.0);
+    let mut step = |t: &mut Tank, mdot: f64, dt: f64| {
+        let s = t.step(mdot, dt).unwrap();
+        m_out += s.mass_out_kg;
+        e_out += s.energy_out_j;
+    };
+    while !t.state().dry {
+        step(&mut t, 1.0, 0.01);
+    }
+    step(&mut t, 0.2, 0.001); // one step clear of the switch
+    let (s_dry, p_dry) = (t.state().fluid.s_j_kg_k, t.state().p_pa());
+    while t.state().p_pa() > 0.5 * p_dry {
+        step(&mut t, 0.2, 0.001);
+    }
+    let s = t.state();
+    assert!(
+        (s.fluid.s_j_kg_k / s_dry - 1.0).abs() < 1e-6,
+        "s {} vs {s_dry}",
+        s.fluid.s_j_kg_k
+    );
+    assert!((m0 - s.mass_kg - m_out).abs() < 1e-12 * m0);
+    assert!((u0 - s.energy_j - e_out).abs() < 1e-9 * u0.abs());
+    assert!(!s.outlet().liquid && s.liquid_mass_kg == 0.0);
+}
