@@ -275,6 +275,16 @@ fn out_of_range_errors_say_what() {
     let e = saturation::at_t(320.0).unwrap_err();
     assert!(matches!(e, MotorError::FluidOutOfRange { .. }));
     assert!(e.to_string().contains("saturation temperature"), "{e}");
+    let e = saturation::at_p(0.99 * saturation::P_TRIPLE).unwrap_err();
+    assert!(e.to_string().contains("saturation pressure"), "{e}");
+    assert!(saturation::at_p(1.01 * saturation::P_SAT_MAX).is_err());
+    // The ends of the range themselves are fine, and consistent with the EOS.
+    let lo = saturation::at_p(saturation::P_TRIPLE).unwrap();
+    assert!((lo.t_k - n2o::T_TRIPLE).abs() < 1e-6, "{}", lo.t_k);
+    let tp = saturation::at_t(n2o::T_TRIPLE).unwrap().p_pa;
+    assert!((tp / saturation::P_TRIPLE - 1.0).abs() < 1e-12);
+    let hi = saturation::at_t(saturation::T_SAT_MAX).unwrap().p_pa;
+    assert!((hi / saturation::P_SAT_MAX - 1.0).abs() < 1e-12);
     let e = n2o::props(500.0, 150.0).unwrap_err();
     assert!(e.to_string().contains("182.33 K ≤ T ≤ 525 K"), "{e}");
     let e = flash::props_pt(6e7, 300.0).unwrap_err();

@@ -14,7 +14,7 @@
 //! **Warning**: the equilibrium (homogeneous) two-phase model: no metastable liquid, no
 //! stratification; the critical region within 0.02 K of T_c is not resolved.
 
-use super::n2o::{self, Props, TauPowers, P_CRIT, P_MAX, RHO_MAX, T_MAX, T_TRIPLE};
+use super::n2o::{self, Props, TauPowers, P_MAX, RHO_MAX, T_MAX, T_TRIPLE};
 use super::saturation::{self, Saturation, T_SAT_MAX};
 use crate::error::{MotorError, MotorResult};
 
@@ -392,8 +392,7 @@ fn flash_p(p_pa: f64, target: f64, entropy: bool) -> MotorResult<FluidState> {
         bound,
     };
     let edge = |t_k: f64| props_pt(p_pa, t_k).map(|pr| pick(&pr));
-    let p_sat_max = saturation::p_sat_ancillary(T_SAT_MAX);
-    if p_pa < p_sat_max && p_pa < P_CRIT {
+    if p_pa < saturation::P_SAT_MAX {
         let sat = saturation::at_p(p_pa)?;
         let (yl, yv) = (pick(&sat.liquid), pick(&sat.vapour));
         if (yl..=yv).contains(&target) {

@@ -22,6 +22,10 @@ use crate::error::{MotorError, MotorResult};
 
 /// Highest temperature at which a saturation state is computed (K).
 pub const T_SAT_MAX: f64 = 309.5;
+/// Saturation pressure at the triple point, p_σ(182.33 K), from this equation of state (Pa).
+pub const P_TRIPLE: f64 = 87_837.439_225_918;
+/// Saturation pressure at [`T_SAT_MAX`], from this equation of state (Pa).
+pub const P_SAT_MAX: f64 = 7_241_504.207_659_338;
 
 const PS_N: [f64; 6] = [
     -24.198485663914695,
@@ -200,12 +204,12 @@ fn solve(t_k: f64, rho_l0: f64, rho_v0: f64) -> MotorResult<Saturation> {
 
 /// The saturation state at pressure p (Pa), p_σ(182.33 K) ≤ p ≤ p_σ(309.5 K).
 pub fn at_p(p_pa: f64) -> MotorResult<Saturation> {
-    let (p_lo, p_hi) = (p_sat_ancillary(T_TRIPLE), p_sat_ancillary(T_SAT_MAX));
-    if !(p_pa.is_finite() && p_pa >= p_lo * (1.0 - 1e-3) && p_pa <= p_hi) {
+    let (p_lo, p_hi) = (P_TRIPLE * (1.0 - 1e-12), P_SAT_MAX * (1.0 + 1e-12));
+    if !(p_pa.is_finite() && p_pa >= p_lo && p_pa <= p_hi) {
         return Err(MotorError::FluidOutOfRange {
             quantity: "saturation pressure (Pa)",
             value: p_pa,
-            bound: format!("saturation is computed for {p_lo:.0} Pa ≤ p ≤ {p_hi:.0} Pa"),
+            bound: format!("saturation is computed for {P_TRIPLE:.0} Pa ≤ p ≤ {P_SAT_MAX:.0} Pa"),
         });
     }
     // Start: invert the ancillary p_σ(T) by Newton with a finite-difference slope.
@@ -233,7 +237,8 @@ pub fn at_p(p_pa: f64) -> MotorResult<Saturation> {
             sat.liquid.rho_kg_m3 + dl * dtt,
             sat.vapour.rho_kg_m3 + dv * dtt,
         )?;
-        if (sat.p_pa / p_pa - 1.0).abs() < 1e-12 || dt.abs() < 1e-11 * t {
+        let at_end = (t == T_TRIPLE || t == T_SAT_MAX) && (sat.p_pa / p_pa - 1.0).abs() < 1e-9;
+        if (sat.p_pa / p_pa - 1.0).abs() < 1e-12 || dt.abs() < 1e-11 * t || at_end {
             return Ok(sat);
         }
     }
