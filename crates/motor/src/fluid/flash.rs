@@ -200,11 +200,146 @@ pub fn from_rho_u(rho_kg_m3: f64, u_j_kg: f64, t_guess: Option<f64>) -> MotorRes
         });
     }
     let t0 = t_guess.unwrap_or(270.0).clamp(T_TRIPLE, T_SAT_MAX);
-    if let Some(s) = two_phase_rho_u(rho_kg_m3, u_j_kg, saturation::at_t(t0)?)? {
+    let t1 = t_guess.unwrap_or(300.0).clamp(T_TRIPLE, T_MAX);
+    // The joint Newton starts from the ancillary densities at t0; the safeguarded iteration, if
+    // needed, from the saturation state there.
+    let (rl, rv) = saturation::densities_ancillary(t0);
+    match two_phase_joint(rho_kg_m3, u_j_kg, rl, rv, t0) {
+        Joint::TwoPhase(s) => return Ok(s),
+        Joint::NotTwoPhase => {
+            if let Ok(s) = single_rho_u(rho_kg_m3, u_j_kg, t1) {
+                return Ok(s);
+            }
+        }
+        Joint::Failed => {}
+    }
+    rho_u_from(rho_kg_m3, u_j_kg, saturation::at_t(t0)?, t1)
+}
+
+/// Two-phase first (the joint Newton, then the safeguarded one), else single-phase from `t1`.
+fn rho_u_from(rho: f64, u: f64, start: Saturation, t1: f64) -> MotorResult<FluidState> {
+    let (rl, rv) = (start.liquid.rho_kg_m3, start.vapour.rho_kg_m3);
+    match two_phase_joint(rho, u, rl, rv, start.t_k) {
+        Joint::TwoPhase(s) => return Ok(s),
+        Joint::NotTwoPhase => {
+            if let Ok(s) = single_rho_u(rho, u, t1) {
+                return Ok(s);
+            }
+        }
+        Joint::Failed => {}
+    }
+    if let Some(s) = two_phase_rho_u(rho, u, start)? {
         return Ok(s);
     }
-    let t1 = t_guess.unwrap_or(300.0).clamp(T_TRIPLE, T_MAX);
-    single_rho_u(rho_kg_m3, u_j_kg, t1)
+    single_rho_u(rho, u, t1)
+}
+
+/// Outcome of the joint Newton iteration.
+// A return value that is matched at once, never stored: boxing would only add an allocation.
+#[allow(clippy::large_enum_variant)]
+enum Joint {
+    TwoPhase(FluidState),
+    /// Converged with the quality outside [0, 1]: a single-phase state.
+    NotTwoPhase,
+    Failed,
+}
+
+/// Joint Newton on (δ′, δ″, τ): J(δ′) = J(δ″), K(δ′) = K(δ″) (phase equilibrium) and
+/// u′ + x(u″ − u′) = u with x from the bulk density, with the analytic 3 × 3 Jacobian
+/// (∂u/∂δ = RT_c αʳ_δτ, ∂u/∂τ = RT_c(α⁰_ττ + αʳ_ττ), ∂J/∂τ = δ²αʳ_δτ, ∂K/∂τ = δαʳ_δτ + αʳ_τ).
+/// Fast from a nearby saturation state; `Failed` hands over to the safeguarded iteration.
+fn two_phase_joint(rho: f64, u: f64, rho_l: f64, rho_v: f64, t0: f64) -> Joint {
+    let v = 1.0 / rho;
+    let rtc = n2o::R * n2o::T_CRIT;
+    let (mut dl, mut dv) = (rho_l / n2o::RHO_CRIT, rho_v / n2o::RHO_CRIT);
+    let mut tau = n2o::T_CRIT / t0;
+    for _ in 0..12 {
+        let t_k = n2o::T_CRIT / tau;
+        if !(dl > dv && dv > 0.0 && (T_TRIPLE..=T_SAT_MAX).contains(&t_k)) {
+            return Joint::Failed;
+        }
+        let tp = TauPowers::new(t_k);
+        let (_, a0t, a0tt) = n2o::ideal(tau);
+        let (rl, rv) = (n2o::residual(dl, &tp), n2o::residual(dv, &tp));
+        let (jl_d, jv_d) = (1.0 + 2.0 * rl.d + rl.dd, 1.0 + 2.0 * rv.d + rv.dd);
+        let f1 = dv * (1.0 + rv.d) - dl * (1.0 + rl.d);
+        let f2 = rv.d + rv.a + dv.ln() - (rl.d + rl.a + dl.ln());
+        let (ul, uv) = (rtc * (a0t + rl.t) / tau, rtc * (a0t + rv.t) / tau);
+        let (vl, vv) = (1.0 / (n2o::RHO_CRIT * dl), 1.0 / (n2o::RHO_CRIT * dv));
+        let x = (v - vl) / (vv - vl);
+        let f3 = ul + x * (uv - ul) - u;
+        let (x_dl, x_dv) = ((1.0 - x) * vl / (dl * (vv - vl)), x * vv / (dv * (vv - vl)));
+        let (ul_d, uv_d) = (rtc * rl.dt / (dl * tau), rtc * rv.dt / (dv * tau));
+        let (ul_t, uv_t) = (
+            rtc * (a0tt + rl.tt) / (tau * tau),
+            rtc * (a0tt + rv.tt) / (tau * tau),
+        );
+        let a = [
+            [-jl_d, jv_d, (dv * rv.dt - dl * rl.dt) / tau],
+            [-jl_d / dl, jv_d / dv, (rv.dt + rv.t - rl.dt - rl.t) / tau],
+            [
+                (1.0 - x) * ul_d + (uv - ul) * x_dl,
+                x * uv_d + (uv - ul) * x_dv,
+                (1.0 - x) * ul_t + x * uv_t,
+            ],
+        ];
+        let Some([sl, sv, st]) = solve3(a, [-f1, -f2, -f3]) else {
+            return Joint::Failed;
+        };
+        dl += sl;
+        dv += sv;
+        tau += st;
+        let step = (sl / dl).abs().max((sv / dv).abs()).max((st / tau).abs());
+        if !step.is_finite() {
+            return Joint::Failed;
+        }
+        if step < 1e-9 {
+            // Quadratic convergence: the error after this step is ~1e-18.
+            let t_k = n2o::T_CRIT / tau;
+            if !(dl > dv * (1.0 + 1e-6) && (T_TRIPLE..=T_SAT_MAX).contains(&t_k)) {
+                return Joint::Failed;
+            }
+            let tp = TauPowers::new(t_k);
+            let ideal = n2o::ideal(tau);
+            let liquid = n2o::props_with_ideal(dl * n2o::RHO_CRIT, &tp, t_k, ideal);
+            let vapour = n2o::props_with_ideal(dv * n2o::RHO_CRIT, &tp, t_k, ideal);
+            let (vl, vv) = (1.0 / liquid.rho_kg_m3, 1.0 / vapour.rho_kg_m3);
+            let x = (v - vl) / (vv - vl);
+            if !(-1e-9..=1.0 + 1e-9).contains(&x) {
+                return Joint::NotTwoPhase;
+            }
+            let sat = Saturation {
+                t_k,
+                p_pa: liquid.p_pa,
+                liquid,
+                vapour,
+            };
+            return Joint::TwoPhase(FluidState::two_phase(sat, x.clamp(0.0, 1.0)));
+        }
+    }
+    Joint::Failed
+}
+
+/// Solve the 3 × 3 system a·z = b by Cramer's rule; `None` if singular.
+fn solve3(a: [[f64; 3]; 3], b: [f64; 3]) -> Option<[f64; 3]> {
+    let det = |m: &[[f64; 3]; 3]| {
+        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
+    };
+    let d = det(&a);
+    if !(d.is_finite() && d != 0.0) {
+        return None;
+    }
+    let mut z = [0.0; 3];
+    for (j, zj) in z.iter_mut().enumerate() {
+        let mut m = a;
+        for i in 0..3 {
+            m[i][j] = b[i];
+        }
+        *zj = det(&m) / d;
+    }
+    Some(z)
 }
 
 /// [`from_rho_u`] warm-started from a nearby state `prev` (a tank's previous step): its
@@ -212,11 +347,13 @@ pub fn from_rho_u(rho_kg_m3: f64, u_j_kg: f64, t_guess: Option<f64>) -> MotorRes
 /// Newton steps.
 pub fn from_rho_u_near(rho_kg_m3: f64, u_j_kg: f64, prev: &FluidState) -> MotorResult<FluidState> {
     match &prev.saturation {
-        Some(sat) if rho_kg_m3.is_finite() && rho_kg_m3 > 0.0 && u_j_kg.is_finite() => {
-            if let Some(s) = two_phase_rho_u(rho_kg_m3, u_j_kg, *sat)? {
-                return Ok(s);
-            }
-            single_rho_u(rho_kg_m3, u_j_kg, prev.t_k)
+        Some(sat)
+            if rho_kg_m3.is_finite()
+                && rho_kg_m3 > 0.0
+                && rho_kg_m3 <= RHO_MAX
+                && u_j_kg.is_finite() =>
+        {
+            rho_u_from(rho_kg_m3, u_j_kg, *sat, prev.t_k)
         }
         _ => from_rho_u(rho_kg_m3, u_j_kg, Some(prev.t_k)),
     }
@@ -433,4 +570,37 @@ pub fn from_p_h(p_pa: f64, h_j_kg: f64) -> MotorResult<FluidState> {
 /// The state at pressure p (Pa) and specific entropy s (J/(kg K)).
 pub fn from_p_s(p_pa: f64, s_j_kg_k: f64) -> MotorResult<FluidState> {
     flash_p(p_pa, s_j_kg_k, true)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The joint Newton and the safeguarded iteration (its fallback) find the same state.
+    #[test]
+    fn joint_and_safeguarded_two_phase_agree() {
+        for tk in [183.0, 200.0, 240.0, 280.0, 300.0, 308.0, 309.3] {
+            for x in [0.0, 0.02, 0.5, 0.97, 1.0] {
+                let st = FluidState::two_phase(saturation::at_t(tk).unwrap(), x);
+                let t0 = (tk + 4.0).min(T_SAT_MAX);
+                let start = saturation::at_t(t0).unwrap();
+                let (rl, rv) = (start.liquid.rho_kg_m3, start.vapour.rho_kg_m3);
+                let robust = two_phase_rho_u(st.rho_kg_m3, st.u_j_kg, start)
+                    .unwrap()
+                    .expect("two-phase");
+                assert!(
+                    (robust.t_k - tk).abs() < 1e-7 * tk,
+                    "safeguarded at {tk}, {x}"
+                );
+                match two_phase_joint(st.rho_kg_m3, st.u_j_kg, rl, rv, t0) {
+                    Joint::TwoPhase(j) => {
+                        assert!((j.t_k - robust.t_k).abs() < 1e-7 * tk, "joint at {tk}, {x}");
+                        assert!((j.quality.unwrap() - x).abs() < 1e-7);
+                    }
+                    // Near the critical point the joint iteration may hand over; elsewhere not.
+                    _ => assert!(tk > 305.0, "joint Newton failed at {tk} K, x = {x}"),
+                }
+            }
+        }
+    }
 }
