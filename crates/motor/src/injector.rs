@@ -188,7 +188,7 @@ pub fn hem_choked_flux(up: &Upstream, p_c_pa: f64) -> MotorResult<(f64, f64)> {
     let mut c = b - GOLDEN * (b - a);
     let mut d = a + GOLDEN * (b - a);
     let (mut fc, mut fd) = (flux(c)?, flux(d)?);
-    while b - a > 1e-8 * on.t_k {
+    while b - a > 1e-6 * on.t_k {
         if fc.0 > fd.0 {
             b = d;
             d = c;
@@ -203,8 +203,14 @@ pub fn hem_choked_flux(up: &Upstream, p_c_pa: f64) -> MotorResult<(f64, f64)> {
             fd = flux(d)?;
         }
     }
+    // The ends are candidates too: p_c (unchoked) and the flashing onset, where a subcooled
+    // upstream's flux has a cusp (the mixture's sound speed drops there).
     let g_end = hem_flux_sat(up, &end);
-    let best = if fc.0 > fd.0 { fc } else { fd };
+    let g_on = hem_flux_sat(up, &on);
+    let mut best = if fc.0 > fd.0 { fc } else { fd };
+    if g_on > best.0 {
+        best = (g_on, on.p_pa);
+    }
     Ok(if g_end >= best.0 {
         (g_end, p_c_pa)
     } else {
