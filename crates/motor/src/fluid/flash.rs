@@ -2,10 +2,12 @@
 //! tank's energy balance); and the (p, h) and (p, s) flashes of the injector models (SI, per kg).
 //!
 //! Two-phase states are mixtures of saturated liquid and vapour at one T: with quality x,
-//! 1/ρ = (1 − x)/ρ′ + x/ρ″, u = (1 − x)u′ + x u″ (likewise h, s). (ρ, u) is solved by Newton on T
-//! with the slope of the mixture energy along the saturation line (Clausius–Clapeyron for dρ′/dT,
-//! dρ″/dT); single-phase (ρ, u) by Newton with (∂u/∂T)_ρ = c_v; (p, h) and (p, s) by Newton on
-//! T at fixed p with (∂h/∂T)_p = c_p and (∂s/∂T)_p = c_p/T.
+//! 1/ρ = (1 − x)/ρ′ + x/ρ″, u = (1 − x)u′ + x u″ (likewise h, s). Two-phase (ρ, u) is solved by
+//! a joint Newton on (δ′, δ″, τ) (phase equilibrium and the mixture energy), falling back on a
+//! safeguarded Newton on T with the slope of the mixture energy along the saturation line
+//! (Clausius–Clapeyron for dρ′/dT, dρ″/dT); single-phase (ρ, u) by Newton with
+//! (∂u/∂T)_ρ = c_v; (p, h) and (p, s) by Newton on T at fixed p with (∂h/∂T)_p = c_p and
+//! (∂s/∂T)_p = c_p/T.
 //!
 //! ## Reference
 //! Mixture rules and derivative identities: Span, *Multiparameter Equations of State* (2000),
