@@ -200,3 +200,37 @@ fn hem_is_spi_without_flashing() {
         "{ratio}, Δp/(ρw²) = {compress}"
     );
 }
+
+mod properties {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        /// The choked HEM flux is the maximum over exit pressures; Dyer lies between SPI and HEM.
+        #[test]
+        fn hem_is_the_maximum_and_dyer_between(
+            t_k in 240.0f64..300.0,
+            sub in 1.0f64..2.0,
+            pc_frac in 0.2f64..0.95,
+            probe in 0.0f64..1.0,
+        ) {
+            let pv = saturation::at_t(t_k).unwrap().p_pa;
+            let up = if sub < 1.05 {
+                Upstream::saturated_liquid(&saturation::at_t(t_k).unwrap())
+            } else {
+                Upstream::compressed_liquid(sub * pv, t_k).unwrap()
+            };
+            let pc = pc_frac * pv;
+            let (g_max, p_star) = injector::hem_choked_flux(&up, pc).unwrap();
+            prop_assert!(p_star >= pc && p_star <= up.p_pa);
+            let p2 = pc + probe * (up.p_pa - pc);
+            prop_assert!(injector::hem_flux(&up, p2).unwrap() <= g_max * (1.0 + 1e-9));
+            let d = Injector::new(1.0, 1.0, InjectorModel::Dyer).unwrap().flow(&up, pc).unwrap();
+            let g_spi = injector::spi_flux(&up, pc);
+            prop_assert!(d.mass_flux_kg_m2_s <= g_spi.max(g_max) * (1.0 + 1e-12));
+            prop_assert!(d.mass_flux_kg_m2_s >= g_spi.min(g_max) * (1.0 - 1e-12));
+        }
+    }
+}

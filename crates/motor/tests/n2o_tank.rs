@@ -229,3 +229,40 @@ fn after_liquid_runs_out_the_gas_follows_the_adiabat() {
     assert!((u0 - s.energy_j - e_out).abs() < 1e-9 * u0.abs());
     assert!(!s.outlet().liquid && s.liquid_mass_kg == 0.0);
 }
+
+mod properties {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        /// Any fill that fits: (m, U, V) gives back the fill temperature and a saturated state;
+        /// a step conserves mass and energy and keeps the state on the saturation line.
+        #[test]
+        fn fill_and_step_over_the_range(
+            t_k in 230.0f64..305.0,
+            fill in 0.05f64..0.95,
+            volume in 0.001f64..0.2,
+            mdot_frac in 0.001f64..0.05,
+        ) {
+            let sat = saturation::at_t(t_k).unwrap();
+            // Bulk density between the vapour and the liquid at this temperature.
+            let rho = sat.vapour.rho_kg_m3 + fill * (sat.liquid.rho_kg_m3 - sat.vapour.rho_kg_m3);
+            let mut tank = Tank::new(volume, Fill::MassTemperature { mass_kg: rho * volume, t_k }).unwrap();
+            let s0 = *tank.state();
+            let back = Tank::from_contents(volume, s0.mass_kg, s0.energy_j, false, None).unwrap();
+            prop_assert!((back.state().t_k() - t_k).abs() < 1e-6);
+            let mdot = mdot_frac * s0.mass_kg / 0.01;
+            let step = tank.step(mdot, 0.01).unwrap();
+            let s1 = tank.state();
+            prop_assert!((s0.mass_kg - s1.mass_kg - step.mass_out_kg).abs() < 1e-12 * s0.mass_kg);
+            prop_assert!((s0.energy_j - s1.energy_j - step.energy_out_j).abs() < 1e-9 * s0.energy_j.abs().max(1.0));
+            if !s1.dry {
+                let sat1 = saturation::at_t(s1.t_k()).unwrap();
+                prop_assert!((s1.p_pa() / sat1.p_pa - 1.0).abs() < 1e-9);
+                prop_assert!(s1.t_k() < t_k, "drawing liquid cools the tank");
+            }
+        }
+    }
+}
