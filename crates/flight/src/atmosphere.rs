@@ -14,21 +14,24 @@
 //! ratio table (Table 8 of the standard), linearly interpolated; p, ρ and a use T_M, as the
 //! standard does.
 //!
-//! **Above 86 km** this is *not* the 1976 upper atmosphere (which needs species diffusion): the
-//! last 1976 layer (isothermal from H = 84.852 km, T_M = 186.946 K, kinetic T = 186.8673 K, which is
-//! also the 1976 kinetic temperature of 86–91 km) is continued upward as an exponential
-//! (isothermal hydrostatic) tail. It is smooth at 86 km. **Warning:** the tail under-estimates the
-//! real density above about 100 km (−3 % in pressure at 100 km, orders of magnitude by 150 km where
-//! the thermosphere heats up); the density there is below 1e-6 kg/m³ and the drag on a sounding
-//! rocket is negligible, which is what the flight needs.
+//! **From 86 to 1000 km** the 1976 upper atmosphere (module [`upper`]): its four temperature
+//! layers and the number densities of N2, O, O2, Ar, He and H from the standard's diffusion and
+//! flux equations, integrated once per process; p = n k T and ρ = Σ n_i m_i / N_A. At 86 km the two
+//! parts meet within 2e-5 relative in p and ρ (the standard's own rounding of its 86 km number
+//! densities); the speed of sound above 86 km is a Mach-number convention (see [`upper`]).
+//! Up to 86 km inclusive the model is exactly the lower one above.
 //!
-//! Valid from −5 km (geometric); lower altitudes are an error.
+//! Valid from −5 km to 1000 km (geometric); other altitudes are an error.
 //!
 //! ## Reference
 //! - U.S. Standard Atmosphere, 1976, NOAA-S/T 76-1562 (NOAA, NASA, USAF), §1.2–1.3, Tables 4 and 8.
+//! - Above 86 km validated against the `ussa1976` Python package 0.3.4
+//!   (tools/atmosphere/make_upper_reference.py, crates/flight/tests/data/ussa1976_upper_reference.csv).
 //! - ISO 2533:1975 / ICAO Doc 7488 (identical up to 80 km geopotential).
 //! - Validated against the `ambiance` Python package (tools/atmosphere/make_reference.py,
 //!   crates/flight/tests/data/ambiance_reference.csv).
+
+pub mod upper;
 
 use crate::error::{FlightError, FlightResult};
 
@@ -50,14 +53,10 @@ pub const T0_K: f64 = 288.15;
 pub const P0_PA: f64 = 101_325.0;
 /// Lowest geometric altitude covered, m.
 pub const MIN_ALTITUDE_M: f64 = -5_000.0;
-/// Geometric altitude where the 1976 lower atmosphere ends and the exponential tail begins, m.
-pub const TAIL_ALTITUDE_M: f64 = 86_000.0;
-
-/// Density below which the exponential tail is cut to exactly 0 (and so is the pressure), kg/m³.
-/// It is reached near 229 km geometric; the drag it removes is below 1e-8 N for any sounding
-/// rocket (and far below the tail's own error against the real thermosphere). It spares the
-/// integrator the atmosphere above that altitude.
-pub const VACUUM_DENSITY_KG_M3: f64 = 1e-16;
+/// Geometric altitude where the 1976 lower atmosphere ends and the upper one begins, m.
+pub const UPPER_ALTITUDE_M: f64 = upper::Z7_M;
+/// Highest geometric altitude covered (top of the 1976 standard), m.
+pub const MAX_ALTITUDE_M: f64 = upper::Z12_M;
 
 /// Geopotential layer bases (m) and molecular-scale temperature gradients (K/m), 1976 Table 4.
 const LAYERS: [(f64, f64); 8] = [
@@ -107,7 +106,7 @@ pub struct AtmosphereGradient {
     pub da_dz: f64,
 }
 
-/// U.S. Standard Atmosphere 1976 with an exponential tail above 86 km (see the module docs).
+/// U.S. Standard Atmosphere 1976, −5 to 1000 km (see the module docs).
 #[derive(Debug, Clone, PartialEq)]
 pub struct StandardAtmosphere {
     /// Molecular-scale temperature at each layer base, K.
@@ -116,9 +115,8 @@ pub struct StandardAtmosphere {
     base_p_pa: [f64; 8],
     /// Per-layer constants of the lean density/speed-of-sound path.
     lean: [LeanLayer; 8],
-    /// Geometric altitude above which the tail's density is below [`VACUUM_DENSITY_KG_M3`] and
-    /// is returned as exactly 0, m.
-    vacuum_altitude_m: f64,
+    /// The 86–1000 km part (integrated once per process, shared).
+    upper: &'static upper::UpperAtmosphere,
 }
 
 /// Constants of one layer for [`StandardAtmosphere::density_and_speed_of_sound`]:
@@ -177,19 +175,12 @@ impl StandardAtmosphere {
                 k_iso: -GMR_K_M / t_b,
             };
         }
-        let top = lean[7];
-        let h_vac = top.h_b + (VACUUM_DENSITY_KG_M3 / top.rho_b).ln() / top.k_iso;
         StandardAtmosphere {
             base_t_k,
             base_p_pa,
             lean,
-            vacuum_altitude_m: R0_M * h_vac / (R0_M - h_vac),
+            upper: upper::shared(),
         }
-    }
-
-    /// Geometric altitude above which density and pressure are 0 (see [`VACUUM_DENSITY_KG_M3`]), m.
-    pub fn vacuum_altitude_m(&self) -> f64 {
-        self.vacuum_altitude_m
     }
 
     /// Geopotential altitude (m) of a geometric altitude (m).
@@ -205,18 +196,19 @@ impl StandardAtmosphere {
     /// Density (kg/m³) and speed of sound (m/s) only: the lean path used inside the integrator.
     #[inline]
     pub fn density_and_speed_of_sound(&self, altitude_m: f64) -> FlightResult<(f64, f64)> {
-        if !altitude_m.is_finite() || altitude_m < MIN_ALTITUDE_M {
+        if !(MIN_ALTITUDE_M..=MAX_ALTITUDE_M).contains(&altitude_m) {
             return Err(self.out_of_range(altitude_m));
         }
         Ok(self.density_and_speed_of_sound_unchecked(altitude_m))
     }
 
     /// [`Self::density_and_speed_of_sound`] for an altitude the caller has checked (finite,
-    /// ≥ −5 km); finite results for any finite altitude ≥ −5 km.
+    /// −5 to 1000 km); finite results for any finite altitude ≥ −5 km (above 1000 km: the values
+    /// at 1000 km).
     #[inline(always)]
     pub fn density_and_speed_of_sound_unchecked(&self, altitude_m: f64) -> (f64, f64) {
-        if altitude_m >= self.vacuum_altitude_m {
-            return (0.0, self.lean[7].a_b);
+        if altitude_m > UPPER_ALTITUDE_M {
+            return self.upper.density_and_speed_of_sound(altitude_m);
         }
         let mut i = self.lean.len() - 1;
         while i > 0 && altitude_m < self.lean[i].z_b {
@@ -238,7 +230,8 @@ impl StandardAtmosphere {
         FlightError::AltitudeOutOfRange {
             altitude_m,
             bound: format!(
-                "the model covers geometric altitudes >= {MIN_ALTITUDE_M} m (U.S. 1976)"
+                "the model covers geometric altitudes from {MIN_ALTITUDE_M} m to \
+                 {MAX_ALTITUDE_M} m (U.S. Standard Atmosphere 1976)"
             ),
         }
     }
@@ -248,17 +241,33 @@ impl StandardAtmosphere {
         &self,
         altitude_m: f64,
     ) -> FlightResult<(AtmosphereState, AtmosphereGradient)> {
-        if !altitude_m.is_finite() || altitude_m < MIN_ALTITUDE_M {
+        if !(MIN_ALTITUDE_M..=MAX_ALTITUDE_M).contains(&altitude_m) {
             return Err(self.out_of_range(altitude_m));
         }
         let h = Self::geopotential_m(altitude_m);
+        if altitude_m > UPPER_ALTITUDE_M {
+            let u = self.upper.state(altitude_m);
+            let p = u.number_density_m3 * upper::BOLTZMANN_J_K * u.temperature_k;
+            let state = AtmosphereState {
+                altitude_m,
+                geopotential_altitude_m: h,
+                temperature_k: u.temperature_k,
+                molecular_temperature_k: u.temperature_k * M0_KG_KMOL / u.molar_mass_kg_kmol,
+                pressure_pa: p,
+                density_kg_m3: u.density_kg_m3,
+                speed_of_sound_m_s: u.speed_of_sound_m_s,
+            };
+            let grad = AtmosphereGradient {
+                dp_dz: p * (u.dln_n_dz + u.dt_dz / u.temperature_k),
+                drho_dz: u.drho_dz,
+                da_dz: u.da_dz,
+            };
+            return Ok((state, grad));
+        }
         let dh_dz = (R0_M / (R0_M + altitude_m)).powi(2);
         let i = layer_index(h);
         let (h_b, lapse) = LAYERS[i];
-        let (t_m, mut p) = layer_tp(self.base_t_k[i], self.base_p_pa[i], lapse, h - h_b);
-        if altitude_m >= self.vacuum_altitude_m {
-            p = 0.0;
-        }
+        let (t_m, p) = layer_tp(self.base_t_k[i], self.base_p_pa[i], lapse, h - h_b);
         let rho = p / (R_AIR_J_KG_K * t_m);
         let a = (GAMMA_AIR * R_AIR_J_KG_K * t_m).sqrt();
         // Hydrostatic: dp/dH = −ρ g0; dT_M/dH = L.
@@ -309,7 +318,7 @@ fn layer_tp(t_b: f64, p_b: f64, lapse: f64, dh: f64) -> (f64, f64) {
     }
 }
 
-/// M/M0 of the 1976 standard at a geometric altitude (1 below 80 km; constant above 86 km).
+/// M/M0 of the 1976 standard at a geometric altitude, 80–86 km (1 below 80 km).
 fn molar_ratio(altitude_m: f64) -> f64 {
     const Z0: f64 = 80_000.0;
     const DZ: f64 = 500.0;
@@ -364,7 +373,7 @@ mod tests {
     #[test]
     fn lean_path_equals_full_path() {
         let atm = StandardAtmosphere::new();
-        for i in 0..2000 {
+        for i in 0..=4020 {
             let z = -5_000.0 + i as f64 * 250.0;
             let s = atm.state(z).unwrap();
             let (rho, a) = atm.density_and_speed_of_sound(z).unwrap();
@@ -375,10 +384,8 @@ mod tests {
             assert!((a / s.speed_of_sound_m_s - 1.0).abs() < 1e-14, "a at {z}");
         }
         assert!(atm.density_and_speed_of_sound(-5_001.0).is_err());
-        let zv = atm.vacuum_altitude_m();
-        assert!((zv - 229_000.0).abs() < 2_000.0, "{zv}");
-        assert_eq!(atm.state(zv + 1.0).unwrap().density_kg_m3, 0.0);
-        assert!(atm.state(zv - 1.0).unwrap().density_kg_m3 > 0.9e-16);
+        assert!(atm.density_and_speed_of_sound(1_000_001.0).is_err());
+        assert!(atm.density_and_speed_of_sound(1_000_000.0).is_ok());
     }
 
     #[test]

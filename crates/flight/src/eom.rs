@@ -10,7 +10,7 @@
 //! The paper §V.B and Eq. 35.
 
 use crate::atmosphere::StandardAtmosphere;
-use crate::atmosphere::MIN_ALTITUDE_M;
+use crate::atmosphere::{MAX_ALTITUDE_M, MIN_ALTITUDE_M};
 use crate::drag::DragModel;
 use crate::error::FlightError;
 
@@ -18,7 +18,7 @@ use crate::error::FlightError;
 /// `Result`); turned into a [`FlightError`] by [`EomError::into_flight_error`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum EomError {
-    /// Altitude below the atmosphere model's floor, m.
+    /// Altitude outside the atmosphere model (below −5 km, above 1000 km or NaN), m.
     Altitude(f64),
     /// Mass not finite and positive, kg.
     Mass(f64),
@@ -66,7 +66,7 @@ impl PointMassEom<'_> {
         if !(m > 0.0 && m.is_finite()) {
             return Err(EomError::Mass(m));
         }
-        if y[X].is_nan() || y[X] < MIN_ALTITUDE_M {
+        if !(MIN_ALTITUDE_M..=MAX_ALTITUDE_M).contains(&y[X]) {
             return Err(EomError::Altitude(y[X]));
         }
         // 1/m first: the division then overlaps with the atmosphere instead of ending the chain.

@@ -80,13 +80,12 @@ fn geopotential_conversion() {
 }
 
 /// Hydrostatic identity dp/dZ = −ρ g(Z) with g = g0 (r0/(r0+Z))², and the analytic gradients
-/// against central finite differences, inside every layer and in the tail.
+/// against central finite differences, inside every layer up to 86 km (above: atmosphere_upper.rs).
 #[test]
 fn gradients_match_finite_differences() {
     let atm = StandardAtmosphere::new();
     for z in [
         -3_000.0, 5_000.0, 15_000.0, 25_000.0, 40_000.0, 49_000.0, 60_000.0, 75_000.0, 83_000.0,
-        95_000.0, 150_000.0, 200_000.0,
     ] {
         let (s, g) = atm.state_with_gradient(z).unwrap();
         let h = 1.0;
@@ -110,7 +109,7 @@ fn gradients_match_finite_differences() {
     }
 }
 
-/// p and ρ continuous at every layer boundary and at the start of the tail (86 km).
+/// p and ρ continuous at every layer boundary (86 km: atmosphere_upper.rs).
 #[test]
 fn continuous_at_boundaries() {
     let atm = StandardAtmosphere::new();
@@ -124,9 +123,6 @@ fn continuous_at_boundaries() {
         assert!(rel(a.density_kg_m3, b.density_kg_m3) < 1e-9, "rho at {z}");
         assert!(rel(a.temperature_k, b.temperature_k) < 1e-9, "T at {z}");
     }
-    let a = atm.state(86_000.0 - 1e-6).unwrap();
-    let b = atm.state(86_000.0 + 1e-6).unwrap();
-    assert!(rel(a.density_kg_m3, b.density_kg_m3) < 1e-9);
 }
 
 #[test]
@@ -140,7 +136,7 @@ fn below_minus_5_km_is_an_error() {
 
 proptest! {
     #[test]
-    fn finite_everywhere(z in -5_000.0f64..2.0e7) {
+    fn finite_everywhere(z in -5_000.0f64..1.0e6) {
         let (s, g) = StandardAtmosphere::new().state_with_gradient(z).unwrap();
         for v in [s.temperature_k, s.pressure_pa, s.density_kg_m3, s.speed_of_sound_m_s, g.dp_dz, g.drho_dz, g.da_dz] {
             prop_assert!(v.is_finite());
