@@ -1,10 +1,11 @@
 //! One-dimensional vertical flight of a point mass (§V.B, Eq. 35): state y = (x in m, v in m/s,
-//! m in kg), dx/dt = v, dv/dt = F/m − D(x, v)/m − g0, dm/dt = −ṁ, with the engine's thrust F (N) and
-//! flow ṁ (kg/s) held constant over a step (§V.D).
+//! m in kg), dx/dt = v, dv/dt = F/m − D(x, v)/m − g(x), dm/dt = −ṁ, with the engine's thrust F (N)
+//! and flow ṁ (kg/s) held constant over a step (§V.D).
 //!
-//! Gravity is constant (g0, §V.B); the atmosphere is the U.S. 1976 standard (atmosphere.rs) and D
-//! the drag model (drag.rs). **Warning:** no rail, wind, lift, Earth rotation or gravity decrease
-//! with altitude (the paper neglects the latter: < 1.6 % below 50 km).
+//! g(x) is the gravity model (gravity.rs): constant g0 as in the paper (§V.B, the default) or
+//! inverse-square; the atmosphere is the U.S. 1976 standard (atmosphere.rs) and D the drag model
+//! (drag.rs). **Warning:** no rail, wind, lift or Earth rotation; with constant gravity, no
+//! decrease of g with altitude (the paper neglects it: < 1.6 % below 50 km, 9 % at 300 km).
 //!
 //! ## Reference
 //! The paper §V.B and Eq. 35.
@@ -13,6 +14,7 @@ use crate::atmosphere::StandardAtmosphere;
 use crate::atmosphere::{MAX_ALTITUDE_M, MIN_ALTITUDE_M};
 use crate::drag::DragModel;
 use crate::error::FlightError;
+use crate::gravity::Gravity;
 
 /// Why the right-hand side could not be evaluated (small and `Copy`: it rides in every stage's
 /// `Result`); turned into a [`FlightError`] by [`EomError::into_flight_error`].
@@ -50,8 +52,8 @@ pub const M: usize = 2;
 pub struct PointMassEom<'a> {
     pub atmosphere: &'a StandardAtmosphere,
     pub drag: &'a DragModel,
-    /// Gravity, m/s².
-    pub g_m_s2: f64,
+    /// Gravity field.
+    pub gravity: Gravity,
     /// Held thrust, N.
     pub thrust_n: f64,
     /// Held propellant flow, kg/s.
@@ -59,6 +61,16 @@ pub struct PointMassEom<'a> {
 }
 
 impl PointMassEom<'_> {
+    /// dy/dt from a drag `drag_n` (N) already evaluated at y (the flight's first RK stage).
+    #[inline(always)]
+    pub fn rhs_with_drag(&self, y: &[f64; 3], drag_n: f64) -> [f64; 3] {
+        [
+            y[V],
+            (self.thrust_n - drag_n) / y[M] - self.gravity.at(y[X]),
+            -self.mdot_kg_s,
+        ]
+    }
+
     /// dy/dt at (t, y).
     #[inline(always)]
     pub fn rhs(&self, _t_s: f64, y: &[f64; 3]) -> Result<[f64; 3], EomError> {
@@ -75,7 +87,7 @@ impl PointMassEom<'_> {
         let (d, _) = self.drag.drag_rho_a(rho, a, y[V]);
         Ok([
             y[V],
-            (self.thrust_n - d) * inv_m - self.g_m_s2,
+            (self.thrust_n - d) * inv_m - self.gravity.at(y[X]),
             -self.mdot_kg_s,
         ])
     }

@@ -22,6 +22,7 @@ use crate::engine::{Engine, EngineEvaluation, EngineOutput, EngineQuery};
 use crate::eom::{PointMassEom, M, V, X};
 use crate::error::{positive, FlightError, FlightResult};
 use crate::events::{apogee_in_step, EventTracker, FlightEvents, StateEvent};
+use crate::gravity::Gravity;
 use crate::integrator::{ButcherTableau, RK4};
 use crate::record::{FlightRecord, Sample, SampleKind};
 use crate::summary::{summarize, FlightSummary};
@@ -33,8 +34,10 @@ pub struct FlightConfig {
     pub dt_s: f64,
     /// Give up (error) if no apogee by this time, s.
     pub max_time_s: f64,
-    /// Gravity, m/s² (g0, §V.B).
+    /// Gravity of the throttle law and the lift-off test, m/s² (g0, §V.B).
     pub g_m_s2: f64,
+    /// Gravity of the equations of motion (default: constant g0, the paper's).
+    pub gravity: Gravity,
     /// Throttle law.
     pub law: ControlLaw,
     /// Switching band δ of Eq. 30.
@@ -49,6 +52,7 @@ impl Default for FlightConfig {
             dt_s: 0.01,
             max_time_s: 3_600.0,
             g_m_s2: G0_M_S2,
+            gravity: Gravity::default(),
             law: ControlLaw::B,
             delta: DEFAULT_DELTA,
             record: true,
@@ -61,6 +65,7 @@ impl FlightConfig {
         positive("simulation.dt", self.dt_s)?;
         positive("simulation.max_time", self.max_time_s)?;
         positive("simulation.gravity", self.g_m_s2)?;
+        self.gravity.validate()?;
         positive("control.delta", self.delta)?;
         if self.dt_s > self.max_time_s {
             return Err(FlightError::OutOfRange {
@@ -281,7 +286,7 @@ pub fn fly_with<E: Engine, const S: usize>(
             let eom = PointMassEom {
                 atmosphere,
                 drag,
-                g_m_s2: g,
+                gravity: config.gravity,
                 thrust_n: thrust,
                 mdot_kg_s: mdot,
             };
@@ -289,7 +294,7 @@ pub fn fly_with<E: Engine, const S: usize>(
             // First stage: from the drag already evaluated at the step start (when this segment
             // starts there), else afresh.
             let a0 = if ts == t {
-                [y[V], (thrust - dd.drag_n) / y[M] - g, -mdot]
+                eom.rhs_with_drag(&y, dd.drag_n)
             } else {
                 rhs(ts, &y).map_err(|e| e.into_flight_error(ts, atmosphere))?
             };

@@ -20,6 +20,7 @@ pub mod eom;
 mod error;
 pub mod events;
 pub mod flight;
+pub mod gravity;
 pub mod hybrid;
 pub mod hybrid_flight;
 pub mod integrator;
