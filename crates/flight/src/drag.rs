@@ -2,7 +2,15 @@
 //! partial derivatives D_v, D_vv, D_x, D_xv that the throttle law (control.rs, Eq. 29 and 32) needs.
 //!
 //! C_D(M) is a natural cubic spline through a table (Mach strictly increasing), held constant
-//! outside the table (above Mach 5 for the default table). The default table is the M-V heritage
+//! outside the table (above Mach 5 for the default table). Three sources of the table:
+//! - the built-in default (below);
+//! - a constant C_D ([`CdTable::constant`]: the one-point table, C' = C'' = 0);
+//! - a user C_D(Mach) file ([`CdTable::from_csv_file`]): two columns Mach, C_D as OpenRocket and
+//!   RocketPy export them, comma or whitespace separated, `#` comment lines and one header line
+//!   allowed; Mach strictly increasing and ≥ 0, C_D finite and ≥ 0, at least 2 rows (errors name
+//!   the file, the line and the rule).
+//!
+//! The default table is the M-V heritage
 //! table used in public sounding-rocket simulators (MODEL.md §8); it is a **substitute** for the
 //! paper's drag model (Akiba et al.), which was not recovered. k_CD scales it (fitted once to the
 //! paper's Appendix A, see `cases::appendix_a`).
@@ -125,6 +133,118 @@ impl CdTable {
             grid,
             grid_scale,
         })
+    }
+
+    /// A constant drag coefficient `cd` (finite, ≥ 0) at every Mach number: the one-point table
+    /// (dC_D/dM = d²C_D/dM² = 0), evaluated by the same code as any table.
+    pub fn constant(cd: f64) -> FlightResult<Self> {
+        crate::error::non_negative("drag.cd", cd)?;
+        Ok(CdTable {
+            mach: vec![0.0],
+            cd: vec![cd],
+            m2: vec![0.0],
+            inv_h: Vec::new(),
+            grid: Vec::new(),
+            grid_scale: 0.0,
+        })
+    }
+
+    /// Whether this is a constant C_D ([`Self::constant`]).
+    pub fn is_constant(&self) -> bool {
+        self.mach.len() == 1
+    }
+
+    /// A C_D(Mach) table from the file at `path` (format in the module docs).
+    pub fn from_csv_file(path: impl AsRef<std::path::Path>) -> FlightResult<Self> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|e| FlightError::DragFileRead {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+        Self::from_csv_str(&text, &path.display().to_string())
+    }
+
+    /// A C_D(Mach) table from the text of a two-column file; `source` names it in errors.
+    pub fn from_csv_str(text: &str, source: &str) -> FlightResult<Self> {
+        let err = |line: usize, message: String| FlightError::DragFile {
+            path: source.to_string(),
+            line,
+            message,
+        };
+        let mut mach: Vec<f64> = Vec::new();
+        let mut cd: Vec<f64> = Vec::new();
+        let mut lines_read = 0;
+        let mut header_allowed = true;
+        let mut prev_line = 0;
+        for (i, raw) in text.lines().enumerate() {
+            let line_no = i + 1;
+            lines_read = line_no;
+            let line = raw.trim_start_matches('\u{feff}').trim();
+            if line.is_empty() || line.starts_with('#') {
+                continue;
+            }
+            let fields: Vec<&str> = line
+                .split(|c: char| c == ',' || c.is_whitespace())
+                .filter(|f| !f.is_empty())
+                .collect();
+            let numbers: Vec<Option<f64>> = fields.iter().map(|f| f.parse::<f64>().ok()).collect();
+            if let Some(bad) = numbers.iter().position(Option::is_none) {
+                if header_allowed {
+                    header_allowed = false;
+                    continue;
+                }
+                return Err(err(
+                    line_no,
+                    format!(
+                        "`{}` is not a number (only the first data line may be a header)",
+                        fields[bad]
+                    ),
+                ));
+            }
+            header_allowed = false;
+            if fields.len() != 2 {
+                return Err(err(
+                    line_no,
+                    format!("expected 2 columns (Mach, C_D), found {}", fields.len()),
+                ));
+            }
+            let (m, c) = (
+                numbers[0].unwrap_or(f64::NAN),
+                numbers[1].unwrap_or(f64::NAN),
+            );
+            if !(m.is_finite() && m >= 0.0) {
+                return Err(err(line_no, format!("Mach = {m} must be finite and >= 0")));
+            }
+            if let Some(&last) = mach.last() {
+                if m <= last {
+                    return Err(err(
+                        line_no,
+                        format!(
+                            "Mach must increase: Mach = {m} must be > {last} (line {prev_line})"
+                        ),
+                    ));
+                }
+            }
+            if !(c.is_finite() && c >= 0.0) {
+                return Err(err(
+                    line_no,
+                    format!("C_D = {c} at Mach {m} must be finite and >= 0"),
+                ));
+            }
+            mach.push(m);
+            cd.push(c);
+            prev_line = line_no;
+        }
+        if mach.len() < 2 {
+            return Err(err(
+                lines_read,
+                format!(
+                    "end of file after {} data row(s): a C_D(Mach) table needs at least 2",
+                    mach.len()
+                ),
+            ));
+        }
+        Self::new(mach, cd)
     }
 
     /// Mach numbers of the table.

@@ -35,6 +35,18 @@ pub enum FlightError {
     #[error("altitude {altitude_m} m is outside the standard atmosphere: {bound}")]
     AltitudeOutOfRange { altitude_m: f64, bound: String },
 
+    /// A C_D(Mach) table file breaks a rule of the table (or is not a two-column table).
+    #[error("drag table {path}, line {line}: {message}")]
+    DragFile {
+        path: String,
+        line: usize,
+        message: String,
+    },
+
+    /// A C_D(Mach) table file could not be read.
+    #[error("drag table {path}: cannot be read: {message}")]
+    DragFileRead { path: String, message: String },
+
     /// A thrust-curve file (RASP `.eng`) could not be read.
     #[error("RASP .eng line {line}: {message}")]
     EngFile { line: usize, message: String },
