@@ -84,3 +84,47 @@ fn constant_gravity_coast_is_the_flat_closed_form() {
     let flat = v0 * v0 / (2.0 * G0_M_S2);
     assert!((x_apo - flat).abs() < 1e-6, "{x_apo} vs {flat}");
 }
+
+/// The Appendix A flight (law (b)) in both fields: after burn-out the vehicle coasts almost in
+/// vacuum, so each apogee is the closed-form coast from its own burn-out state (flat:
+/// x_b + v_b²/(2 g0); radial: r_max from the energy), less the drag loss of the coast.
+#[test]
+fn appendix_a_apogee_in_both_fields_is_the_coast_from_burnout() {
+    use hyflight_flight::atmosphere::StandardAtmosphere;
+    use hyflight_flight::cases::{appendix_a, APPENDIX_A_K_CD};
+    use hyflight_flight::control::ControlLaw;
+    use hyflight_flight::flight::fly;
+    let mu = G0_M_S2 * R0_M * R0_M;
+    let mut apogees = Vec::new();
+    for gravity in [Gravity::default(), Gravity::us1976_inverse_square()] {
+        let mut case = appendix_a(ControlLaw::B, APPENDIX_A_K_CD).unwrap();
+        case.config.gravity = gravity;
+        case.config.record = false;
+        let atm = StandardAtmosphere::new();
+        let o = fly(&case.vehicle, &mut case.engine, &atm, &case.config).unwrap();
+        let b = o.events.burnout.unwrap();
+        let apo = o.events.apogee.unwrap().altitude_m;
+        let coast = match gravity {
+            Gravity::Constant { g_m_s2 } => {
+                b.altitude_m + b.velocity_m_s * b.velocity_m_s / (2.0 * g_m_s2)
+            }
+            Gravity::InverseSquare { .. } => {
+                let r_b = R0_M + b.altitude_m;
+                1.0 / (1.0 / r_b - b.velocity_m_s * b.velocity_m_s / (2.0 * mu)) - R0_M
+            }
+        };
+        let loss = coast - apo;
+        println!(
+            "{gravity:?}: burn-out {b:?}, apogee {apo:.3} m, coast {coast:.3} m, loss {loss:.3} m"
+        );
+        // The coast's drag loss: positive and below 2 % of the coast height.
+        assert!(
+            loss > 0.0 && loss < 0.02 * (coast - b.altitude_m),
+            "{gravity:?}: loss {loss} m"
+        );
+        apogees.push(apo);
+    }
+    // The radial field's weaker gravity raises the apogee by several per cent.
+    let gain = apogees[1] / apogees[0] - 1.0;
+    assert!(gain > 0.03 && gain < 0.15, "gain {gain}");
+}

@@ -24,11 +24,13 @@
 //! Numerics: the 7 integrals (5 exponents, τ of H and the flux integral of H, turned into forward
 //! integrals so that one pass does all) are integrated once with classic RK4 on nodes every 100 m
 //! from 86 to 150 km and every 1 km to 1000 km (every breakpoint of the model is a node; each
-//! interval uses its own piece of every piecewise formula). Between nodes ln n, ln ρ and a are cubic
-//! Hermite interpolants with the exact node slopes (from the same equations), so p, ρ, a and their
-//! Z-derivatives are C¹ inside each interval; halving both steps changes ρ by < 5e-9 relative
-//! (test `upper_grid_is_converged`; the largest change is just below 110 km, where the ellipse's
-//! curvature grows).
+//! interval uses its own piece of every piecewise formula). Between nodes ρ, a and ln n are cubic
+//! Hermite interpolants with the exact node slopes (from the same equations): p, ρ and a are
+//! continuous (but for the standard's own 1e-5 step at 150 km, where H begins), C¹ inside each
+//! interval, and their slopes jump only where the standard's do (M at 100 km). ρ itself, not ln ρ,
+//! is interpolated so that the integrator's call is two cubics and no exp (error ~(h/H)⁴/384 with
+//! the scale height H ≥ 5 km below 150 km, ≥ 20 km above). Halving both steps changes ρ, n and a by
+//! at most 1.4e-9, 1.9e-9 and 1.1e-9 relative (test `upper_grid_is_converged` asserts < 5e-9).
 //!
 //! Speed of sound: the standard does not define it above 86 km (non-continuum). Here
 //! a = √(γ R* T / M(Z)) with γ = 1.4 and the mean molar mass M(Z) = ρ N_A / n: the formula of the
@@ -351,19 +353,26 @@ fn node(r: &Regime, z: f64, y: &State, h: &HydrogenEnds) -> Node {
     }
 }
 
-/// One interval between nodes: ln n, ln ρ and a as cubics in t = (Z − z0)/h.
+/// One interval between nodes, the integrator's part: ρ and a as cubics in t = (Z − z0)/h, in one
+/// cache line.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[repr(C, align(64))]
+struct Lean {
+    rho: Cubic,
+    a: Cubic,
+}
+
+/// One interval between nodes, the rest: ln n as a cubic in t and the step.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Interval {
-    z0: f64,
     inv_h: f64,
-    ln_rho: Cubic,
-    a: Cubic,
     ln_n: Cubic,
 }
 
 /// The upper atmosphere, integrated once (see the module docs).
 #[derive(Clone, PartialEq)]
 pub struct UpperAtmosphere {
+    lean: Vec<Lean>,
     intervals: Vec<Interval>,
     /// Intervals per metre below and above 150 km.
     inv_low: f64,
@@ -429,7 +438,7 @@ impl UpperAtmosphere {
             sigma_500: ys[k500][5],
             j_500: ys[k500][6],
         };
-        let intervals = zs
+        let (lean, intervals) = zs
             .windows(2)
             .enumerate()
             .map(|(k, w)| {
@@ -438,16 +447,21 @@ impl UpperAtmosphere {
                 let r = Regime::at(0.5 * (z0 + z1));
                 let a = node(&r, z0, &ys[k], &ends);
                 let b = node(&r, z1, &ys[k + 1], &ends);
-                Interval {
-                    z0,
-                    inv_h: 1.0 / h,
-                    ln_rho: hermite(a.ln_rho, b.ln_rho, a.dln_rho * h, b.dln_rho * h),
-                    a: hermite(a.a, b.a, a.da * h, b.da * h),
-                    ln_n: hermite(a.ln_n, b.ln_n, a.dln_n * h, b.dln_n * h),
-                }
+                let (rho_a, rho_b) = (a.ln_rho.exp(), b.ln_rho.exp());
+                (
+                    Lean {
+                        rho: hermite(rho_a, rho_b, rho_a * a.dln_rho * h, rho_b * b.dln_rho * h),
+                        a: hermite(a.a, b.a, a.da * h, b.da * h),
+                    },
+                    Interval {
+                        inv_h: 1.0 / h,
+                        ln_n: hermite(a.ln_n, b.ln_n, a.dln_n * h, b.dln_n * h),
+                    },
+                )
             })
-            .collect();
+            .unzip();
         UpperAtmosphere {
+            lean,
             intervals,
             inv_low: 1.0 / h_low,
             inv_high: 1.0 / h_high,
@@ -455,32 +469,35 @@ impl UpperAtmosphere {
         }
     }
 
-    /// The interval holding `z` (clamped to the model's range) and t in it.
+    /// The interval holding `z` (clamped to the model's range) and t ∈ [0, 1] in it.
     #[inline(always)]
-    fn locate(&self, z: f64) -> (&Interval, f64) {
-        let k = if z < Z_H {
-            ((z - Z7_M) * self.inv_low).max(0.0) as usize
+    fn locate(&self, z: f64) -> (usize, f64) {
+        let s = if z < Z_H {
+            (z - Z7_M) * self.inv_low
         } else {
-            self.n_low + ((z - Z_H) * self.inv_high) as usize
+            self.n_low as f64 + (z - Z_H) * self.inv_high
         };
-        let iv = &self.intervals[k.min(self.intervals.len() - 1)];
-        let t = ((z - iv.z0) * iv.inv_h).clamp(0.0, 1.0);
-        (iv, t)
+        let last = self.lean.len() - 1;
+        let s = s.clamp(0.0, self.lean.len() as f64);
+        let k = (s as usize).min(last);
+        (k, s - k as f64)
     }
 
     /// Density (kg/m³) and speed of sound (m/s) at `z` (clamped to 86–1000 km).
     #[inline(always)]
     pub fn density_and_speed_of_sound(&self, z: f64) -> (f64, f64) {
-        let (iv, t) = self.locate(z);
-        (cubic(&iv.ln_rho, t).exp(), cubic(&iv.a, t))
+        let (k, t) = self.locate(z);
+        let l = &self.lean[k];
+        (cubic(&l.rho, t), cubic(&l.a, t))
     }
 
     /// Everything at `z` (86–1000 km; clamped).
     pub fn state(&self, z: f64) -> UpperState {
-        let (iv, t) = self.locate(z);
+        let (k, t) = self.locate(z);
+        let (l, iv) = (&self.lean[k], &self.intervals[k]);
         let zc = z.clamp(Z7_M, Z12_M);
         let (temp, dt) = temperature(zc);
-        let rho = cubic(&iv.ln_rho, t).exp();
+        let rho = cubic(&l.rho, t);
         let n = cubic(&iv.ln_n, t).exp();
         UpperState {
             temperature_k: temp,
@@ -488,9 +505,9 @@ impl UpperAtmosphere {
             number_density_m3: n,
             dln_n_dz: cubic_slope(&iv.ln_n, t) * iv.inv_h,
             density_kg_m3: rho,
-            drho_dz: rho * cubic_slope(&iv.ln_rho, t) * iv.inv_h,
-            speed_of_sound_m_s: cubic(&iv.a, t),
-            da_dz: cubic_slope(&iv.a, t) * iv.inv_h,
+            drho_dz: cubic_slope(&l.rho, t) * iv.inv_h,
+            speed_of_sound_m_s: cubic(&l.a, t),
+            da_dz: cubic_slope(&l.a, t) * iv.inv_h,
             molar_mass_kg_kmol: rho * AVOGADRO_1_MOL / n * 1e3,
         }
     }
@@ -558,16 +575,25 @@ mod tests {
     fn upper_grid_is_converged() {
         let a = shared();
         let b = UpperAtmosphere::with_steps(STEP_LOW_M / 2.0, STEP_HIGH_M / 2.0);
+        let mut worst = [0.0f64; 3];
         for i in 0..=914 {
             let z = Z7_M + i as f64 * 1000.0 + 37.0;
             let z = z.min(Z12_M);
             let (sa, sb) = (a.state(z), b.state(z));
             let e = (sa.density_kg_m3 / sb.density_kg_m3 - 1.0).abs();
             assert!(e < 5e-9, "rho at {z}: {e:.2e}");
+            worst[0] = worst[0].max(e);
             let e = (sa.number_density_m3 / sb.number_density_m3 - 1.0).abs();
             assert!(e < 5e-9, "n at {z}: {e:.2e}");
-            assert!((sa.speed_of_sound_m_s / sb.speed_of_sound_m_s - 1.0).abs() < 5e-9);
+            worst[1] = worst[1].max(e);
+            let e = (sa.speed_of_sound_m_s / sb.speed_of_sound_m_s - 1.0).abs();
+            assert!(e < 5e-9, "a at {z}: {e:.2e}");
+            worst[2] = worst[2].max(e);
         }
+        println!(
+            "grid halving: worst relative change in rho, n, a: {:.2e} {:.2e} {:.2e}",
+            worst[0], worst[1], worst[2]
+        );
     }
 
     #[test]
