@@ -5,6 +5,9 @@
 //! tests/data/ussa1976_upper_reference.md).
 
 use hyflight_flight::atmosphere::{upper, StandardAtmosphere, MAX_ALTITUDE_M};
+use hyflight_flight::drag::{CdTable, DragModel};
+use hyflight_flight::eom::PointMassEom;
+use hyflight_flight::gravity::Gravity;
 use hyflight_flight::FlightError;
 
 const REFERENCE: &str = include_str!("data/ussa1976_upper_reference.csv");
@@ -191,6 +194,19 @@ fn above_1000_km_is_an_error() {
     assert!(msg.contains("1000500") && msg.contains("1000000"), "{msg}");
     assert!(atm.density_and_speed_of_sound(1_000_500.0).is_err());
     assert!(atm.state_with_gradient(f64::INFINITY).is_err());
+    // The equations of motion refuse the state and the flight reports the atmosphere's error.
+    let drag = DragModel::new(CdTable::default(), 1.0, 0.3).unwrap();
+    let eom = PointMassEom {
+        atmosphere: &atm,
+        drag: &drag,
+        gravity: Gravity::default(),
+        thrust_n: 0.0,
+        mdot_kg_s: 0.0,
+    };
+    assert!(eom.rhs(0.0, &[999_999.0, 10.0, 500.0]).is_ok());
+    let e = eom.rhs(0.0, &[1_000_500.0, 10.0, 500.0]).unwrap_err();
+    let msg = e.into_flight_error(412.0, &atm).to_string();
+    assert!(msg.contains("1000500") && msg.contains("1000000"), "{msg}");
 }
 
 /// Analytic Z-derivatives of p, ρ, a against central differences, 86–1000 km, and the pressure
