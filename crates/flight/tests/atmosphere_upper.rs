@@ -155,7 +155,8 @@ fn val_ussa1976_80_to_86_km() {
 }
 
 /// Continuity at 86 km between the lower (hydrostatic, M0) and upper (species) parts: T exact,
-/// p, ρ and a within 2e-5 (the standard's number densities at 86 km are printed to 4–7 digits).
+/// p, ρ and a within 2e-5 (seen: 1.1e-5, 8.6e-6, 2e-8; the standard's number densities at 86 km
+/// are printed to 4–7 digits).
 #[test]
 fn continuous_at_86_km() {
     let atm = StandardAtmosphere::new();
@@ -172,6 +173,10 @@ fn continuous_at_86_km() {
         ("rho", a.density_kg_m3, b.density_kg_m3),
         ("a", a.speed_of_sound_m_s, b.speed_of_sound_m_s),
     ] {
+        println!(
+            "{what} at 86 km: lower {x}, upper {y}, step {:.2e}",
+            rel(x, y)
+        );
         assert!(
             rel(x, y) < 2e-5,
             "{what} at 86 km: {x} vs {y} ({:.1e})",
