@@ -22,6 +22,7 @@ use crate::engine::{Engine, EngineEvaluation, EngineOutput, EngineQuery};
 use crate::eom::{PointMassEom, M, V, X};
 use crate::error::{positive, FlightError, FlightResult};
 use crate::events::{apogee_in_step, EventTracker, FlightEvents, StateEvent};
+use crate::gravity::Gravity;
 use crate::integrator::{ButcherTableau, RK4};
 use crate::record::{FlightRecord, Sample, SampleKind};
 use crate::summary::{summarize, FlightSummary};
@@ -33,8 +34,10 @@ pub struct FlightConfig {
     pub dt_s: f64,
     /// Give up (error) if no apogee by this time, s.
     pub max_time_s: f64,
-    /// Gravity, m/s² (g0, §V.B).
+    /// Gravity of the throttle law and the lift-off test, m/s² (g0, §V.B).
     pub g_m_s2: f64,
+    /// Gravity of the equations of motion (default: constant g0, the paper's).
+    pub gravity: Gravity,
     /// Throttle law.
     pub law: ControlLaw,
     /// Switching band δ of Eq. 30.
@@ -49,6 +52,7 @@ impl Default for FlightConfig {
             dt_s: 0.01,
             max_time_s: 3_600.0,
             g_m_s2: G0_M_S2,
+            gravity: Gravity::default(),
             law: ControlLaw::B,
             delta: DEFAULT_DELTA,
             record: true,
@@ -61,7 +65,8 @@ impl FlightConfig {
         positive("simulation.dt", self.dt_s)?;
         positive("simulation.max_time", self.max_time_s)?;
         positive("simulation.gravity", self.g_m_s2)?;
-        positive("control.delta", self.delta)?;
+        self.gravity.validate()?;
+        positive("throttle.delta", self.delta)?;
         let steps = self.max_time_s / self.dt_s;
         if steps > MAX_STEPS {
             return Err(FlightError::OutOfRange {
@@ -435,19 +440,18 @@ impl<'a, E: Engine, const S: usize> FlightRun<'a, E, S> {
         burning: bool,
         acting: &Acting,
     ) -> FlightResult<Segment> {
-        let g = self.config.g_m_s2;
         let atmosphere = self.atmosphere;
         let y = self.y;
         let eom = PointMassEom {
             atmosphere,
             drag: &self.vehicle.drag,
-            g_m_s2: g,
+            gravity: self.config.gravity,
             thrust_n: thrust,
             mdot_kg_s: mdot,
         };
         let mut rhs = |tt: f64, yy: &[f64; 3]| eom.rhs(tt, yy);
         let a0 = match first_drag {
-            Some(d) => [y[V], (thrust - d) / y[M] - g, -mdot],
+            Some(d) => eom.rhs_with_drag(&y, d),
             None => rhs(ts, &y).map_err(|e| e.into_flight_error(ts, atmosphere))?,
         };
         let y1 = if held_on_pad(self.lifted, &y, a0[V]) {
