@@ -27,7 +27,7 @@ use hyflight_flight::record::SampleKind;
 use hyflight_flight::sizing::{size, RegressionLaw, SizedVehicle, SizingInputs};
 use hyflight_sim::output;
 use hyflight_sim::scenario::FlightSample;
-use hyflight_sim::Scenario;
+use hyflight_sim::{Flight, Scenario};
 use std::path::{Path, PathBuf};
 
 // ---------------------------------------------------------------------------------------------
@@ -365,8 +365,37 @@ pub fn run_simulate(a: SimulateArgs) -> CliResult<()> {
             "comparison_motor.svg",
         ],
     )?;
-    output::write_atomic(&a.out.join("trajectory.csv"), |w| trajectory.write_csv(w))?;
+    // The table is written while the figures are drawn.
+    let traj_path = a.out.join("trajectory.csv");
+    let (written, figures) = rayon::join(
+        || output::write_atomic(&traj_path, |w| trajectory.write_csv(w)),
+        || {
+            figures(
+                &a,
+                &scenario,
+                &flight,
+                compared_scenario.as_ref(),
+                compared.as_ref(),
+            )
+        },
+    );
+    written?;
+    figures?;
     output::write_text(&a.out.join("summary.json"), &summary_text)?;
+    report_flight(&scenario, &flight);
+    println!("  wrote {}", a.out.display());
+    Ok(())
+}
+
+/// flight.png/.svg (and motor, comparison figures) of `hyflight simulate`.
+fn figures(
+    a: &SimulateArgs,
+    scenario: &Scenario,
+    flight: &Flight,
+    compared_scenario: Option<&Scenario>,
+    compared: Option<&Flight>,
+) -> CliResult<()> {
+    let case = scenario.case();
     let hybrid = flight.hybrid();
     let samples = flight.samples();
     let fsum = flight.summary();
@@ -425,7 +454,7 @@ pub fn run_simulate(a: SimulateArgs) -> CliResult<()> {
         motor_figure(&a.out.join("motor"), scenario.name(), h)?;
     }
 
-    if let (Some(cs), Some(o)) = (&compared_scenario, &compared) {
+    if let (Some(cs), Some(o)) = (compared_scenario, compared) {
         let c = cs.case();
         let label = |name: &str, law: ControlLaw| format!("{name} (law {law:?})").to_lowercase();
         let (la, lb) = (
@@ -491,7 +520,13 @@ pub fn run_simulate(a: SimulateArgs) -> CliResult<()> {
         );
     }
 
-    let s = fsum;
+    Ok(())
+}
+
+/// The flight's summary on standard output.
+fn report_flight(scenario: &Scenario, flight: &Flight) {
+    let hybrid = flight.hybrid();
+    let s = flight.summary();
     println!(
         "{}: apogee {:.3} km at {:.2} s, burn {:.3} s, max velocity {:.1} m/s, max q {:.1} kPa",
         scenario.name(),
@@ -534,8 +569,6 @@ pub fn run_simulate(a: SimulateArgs) -> CliResult<()> {
             100.0 * m.throttle_min
         );
     }
-    println!("  wrote {}", a.out.display());
-    Ok(())
 }
 
 /// motor.png/.svg of a hybrid flight: Sg, O/F (chamber and on board), η_c*, A_t/A_t,0, p_c and

@@ -59,6 +59,48 @@ impl Panel {
     }
 }
 
+/// A series longer than this is thinned to its first, min, max and last point per x-bucket
+/// ([`thin`]): a panel is 640 px wide, so no visible detail is lost.
+const THIN_BUCKETS: usize = 800;
+
+/// Thin `pts` (in drawing order) to at most 4 points per bucket of `buckets` equal x-intervals of
+/// `x_range`: the bucket's first, lowest, highest and last point, in drawing order, so that
+/// every peak and step a figure can show survives. Short series are returned whole.
+pub fn thin(pts: &[(f64, f64)], (x0, x1): (f64, f64), buckets: usize) -> Vec<(f64, f64)> {
+    if pts.len() <= 4 * buckets || x1.partial_cmp(&x0) != Some(std::cmp::Ordering::Greater) {
+        return pts.to_vec();
+    }
+    let scale = buckets as f64 / (x1 - x0);
+    let bucket = |x: f64| (((x - x0) * scale) as usize).min(buckets - 1);
+    let mut out = Vec::with_capacity(4 * buckets + 4);
+    let mut i = 0;
+    while i < pts.len() {
+        let b = bucket(pts[i].0);
+        let mut j = i;
+        let (mut lo, mut hi) = (i, i);
+        while j < pts.len() && bucket(pts[j].0) == b {
+            if pts[j].1 < pts[lo].1 {
+                lo = j;
+            }
+            if pts[j].1 > pts[hi].1 {
+                hi = j;
+            }
+            j += 1;
+        }
+        let mut keep = [i, lo, hi, j - 1];
+        keep.sort_unstable();
+        let mut last = usize::MAX;
+        for k in keep {
+            if k != last {
+                out.push(pts[k]);
+                last = k;
+            }
+        }
+        i = j;
+    }
+    out
+}
+
 const PANEL_W: u32 = 640;
 const PANEL_H: u32 = 420;
 const TITLE_H: u32 = 44;
@@ -111,19 +153,48 @@ pub fn write_figure(
     }
     let png = with_extension(path_stem, "png");
     let svg = with_extension(path_stem, "svg");
-    {
-        let root = BitMapBackend::new(&png, size).into_drawing_area();
-        draw(&root, title, panels, columns, rows).map_err(|m| plot_error(&png, m))?;
-        root.present()
-            .map_err(|e| plot_error(&png, e.to_string()))?;
+    // Both formats drawn at once, each into a temporary file renamed when whole.
+    let (a, b) = rayon::join(
+        || {
+            let tmp = temp_beside(&png);
+            let r = (|| {
+                let root = BitMapBackend::new(&tmp, size).into_drawing_area();
+                draw(&root, title, panels, columns, rows).map_err(|m| plot_error(&png, m))?;
+                root.present().map_err(|e| plot_error(&png, e.to_string()))
+            })();
+            finish(r, &tmp, &png)
+        },
+        || {
+            let tmp = temp_beside(&svg);
+            let r = (|| {
+                let root = SVGBackend::new(&tmp, size).into_drawing_area();
+                draw(&root, title, panels, columns, rows).map_err(|m| plot_error(&svg, m))?;
+                root.present().map_err(|e| plot_error(&svg, e.to_string()))
+            })();
+            finish(r, &tmp, &svg)
+        },
+    );
+    a.and(b)
+}
+
+/// A temporary name beside `path` with the same extension (plotters picks the format itself).
+fn temp_beside(path: &Path) -> PathBuf {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    path.with_file_name(format!(".tmp-{}-{name}", std::process::id()))
+}
+
+/// Rename the whole temporary file over `path`, or remove it on error.
+fn finish(r: CliResult<()>, tmp: &Path, path: &Path) -> CliResult<()> {
+    match r {
+        Ok(()) => std::fs::rename(tmp, path).map_err(|e| CliError::io(path, e)),
+        Err(e) => {
+            let _ = std::fs::remove_file(tmp);
+            Err(e)
+        }
     }
-    {
-        let root = SVGBackend::new(&svg, size).into_drawing_area();
-        draw(&root, title, panels, columns, rows).map_err(|m| plot_error(&svg, m))?;
-        root.present()
-            .map_err(|e| plot_error(&svg, e.to_string()))?;
-    }
-    Ok(())
 }
 
 fn with_extension(stem: &Path, ext: &str) -> PathBuf {
@@ -285,7 +356,8 @@ fn draw_panel<DB: DrawingBackend>(
     let mut labelled = false;
     for (i, s) in panel.series.iter().enumerate() {
         let c = colour(i);
-        let pts: Vec<(f64, f64)> = s.points.iter().filter(finite).copied().collect();
+        let all: Vec<(f64, f64)> = s.points.iter().filter(finite).copied().collect();
+        let pts = thin(&all, (x0, x1), THIN_BUCKETS);
         // Long, steep series are drawn 1 px wide: plotters' wide-line rasterizer smears nearly
         // vertical segments (a jump between two 10 ms samples) far outside the panel.
         let width = if pts.len() <= 40 { 2 } else { 1 };
@@ -320,6 +392,27 @@ fn draw_panel<DB: DrawingBackend>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Thinning keeps the extremes and the ends, and shortens a long series.
+    #[test]
+    fn thin_keeps_extremes_and_ends() {
+        let pts: Vec<(f64, f64)> = (0..100_000)
+            .map(|i| {
+                let x = i as f64 * 1e-3;
+                (x, if i == 54_321 { 50.0 } else { x.sin() })
+            })
+            .collect();
+        let t = thin(&pts, (0.0, 100.0), 800);
+        assert!(t.len() <= 4 * 800 && t.len() > 800, "{}", t.len());
+        assert_eq!(t.first(), pts.first());
+        assert_eq!(t.last(), pts.last());
+        assert!(t.iter().any(|p| p.1 == 50.0), "the spike survives");
+        let min = pts.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
+        assert!(t.iter().any(|p| p.1 == min));
+        assert!(t.windows(2).all(|w| w[0].0 <= w[1].0), "drawing order kept");
+        let short = &pts[..100];
+        assert_eq!(thin(short, (0.0, 0.1), 800), short.to_vec());
+    }
 
     #[test]
     fn writes_png_and_svg_and_skips_non_finite_points() {

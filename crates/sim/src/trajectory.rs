@@ -104,33 +104,46 @@ impl Trajectory {
     }
 
     /// Write the table as CSV (header, then one line per row; shortest round-trip numbers).
+    /// Rows are formatted in blocks, in parallel (rayon), and written in order.
     pub fn write_csv<W: Write>(&self, w: W) -> std::io::Result<()> {
+        use rayon::prelude::*;
+        const BLOCK: usize = 2048;
         let mut w = std::io::BufWriter::with_capacity(1 << 16, w);
-        let mut buf = ryu::Buffer::new();
-        for (k, (name, _)) in self.columns.iter().enumerate() {
-            if k > 0 {
-                w.write_all(b",")?;
-            }
-            w.write_all(name.as_bytes())?;
-        }
+        let header: Vec<&str> = self.columns.iter().map(|(n, _)| n.as_str()).collect();
+        w.write_all(header.join(",").as_bytes())?;
         w.write_all(b"\n")?;
-        for i in 0..self.len() {
+        let n = self.len();
+        let blocks: Vec<Vec<u8>> = (0..n.div_ceil(BLOCK))
+            .into_par_iter()
+            .map(|b| self.format_rows(b * BLOCK..((b + 1) * BLOCK).min(n)))
+            .collect();
+        for block in blocks {
+            w.write_all(&block)?;
+        }
+        w.flush()
+    }
+
+    /// Rows `rows` as CSV lines.
+    fn format_rows(&self, rows: std::ops::Range<usize>) -> Vec<u8> {
+        let mut out = Vec::with_capacity(rows.len() * 24 * self.columns.len());
+        let mut buf = ryu::Buffer::new();
+        for i in rows {
             for (k, (_, col)) in self.columns.iter().enumerate() {
                 if k > 0 {
-                    w.write_all(b",")?;
+                    out.push(b',');
                 }
                 match col {
                     ColumnData::Number(v) => {
                         if let Some(x) = v[i] {
-                            w.write_all(buf.format_finite(x).as_bytes())?;
+                            out.extend_from_slice(buf.format_finite(x).as_bytes());
                         }
                     }
-                    ColumnData::Text(v) => w.write_all(v[i].as_bytes())?,
+                    ColumnData::Text(v) => out.extend_from_slice(v[i].as_bytes()),
                 }
             }
-            w.write_all(b"\n")?;
+            out.push(b'\n');
         }
-        w.flush()
+        out
     }
 }
 
