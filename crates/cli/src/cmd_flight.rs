@@ -18,7 +18,7 @@
 
 use crate::plot::{self, Panel};
 use crate::units::{parse_quantity, Dim};
-use crate::CliResult;
+use crate::{CliError, CliResult};
 use hyflight_flight::atmosphere::StandardAtmosphere;
 use hyflight_flight::control::ControlLaw;
 use hyflight_flight::hybrid::MotorSample;
@@ -48,19 +48,19 @@ pub struct DesignArgs {
     #[arg(long, default_value_t = 10.0, allow_hyphen_values = true)]
     thrust_to_weight: f64,
     /// Solid-fuel density (default 900 kg/m3: a substitute, the paper does not give it)
-    #[arg(long, default_value = "900 kg/m3")]
+    #[arg(long, default_value = "900 kg/m3", allow_hyphen_values = true)]
     fuel_density: String,
     /// Liquid-oxygen density for the tank
-    #[arg(long, default_value = "1141 kg/m3")]
+    #[arg(long, default_value = "1141 kg/m3", allow_hyphen_values = true)]
     oxidizer_density: String,
     /// Design-phase specific impulse
-    #[arg(long, default_value = "280 s")]
+    #[arg(long, default_value = "280 s", allow_hyphen_values = true)]
     isp: String,
     /// Initial port-to-throat radius ratio phi_in
     #[arg(long, default_value_t = 2.0, allow_hyphen_values = true)]
     phi_in: f64,
     /// Maximum (lift-off) oxidizer mass flux
-    #[arg(long, default_value = "350 kg/m2s")]
+    #[arg(long, default_value = "350 kg/m2s", allow_hyphen_values = true)]
     go_max: String,
     /// Propellant mass fraction m_p / m_i
     #[arg(long, default_value_t = 0.714, allow_hyphen_values = true)]
@@ -69,7 +69,7 @@ pub struct DesignArgs {
     #[arg(long, default_value_t = 5.0, allow_hyphen_values = true)]
     expansion_ratio: f64,
     /// Regression coefficient a0 in mm/s with Go in kg/(m2 s) (paper: exp(-2.22) = 0.10861)
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     a0: Option<f64>,
     /// Oxidizer-flux exponent n1
     #[arg(long, default_value_t = 0.640, allow_hyphen_values = true)]
@@ -110,18 +110,59 @@ pub fn run_design(a: DesignArgs) -> CliResult<()> {
             ..RegressionLaw::paper()
         },
     };
-    let v = size(&inputs)?;
+    let v = size(&inputs).map_err(|e| design_flag_error(e, &a))?;
     if a.json {
         let out = serde_json::json!({
             "design": v,
             "cross_checks": v.cross_checks(),
             "notes": ["fuel density 900 kg/m3 is a substitute (not given in the paper)"],
         });
-        println!("{}", serde_json::to_string_pretty(&out)?);
+        outln!("{}", serde_json::to_string_pretty(&out)?)?;
     } else {
-        print!("{}", design_table(&v));
+        out!("{}", design_table(&v))?;
     }
     Ok(())
+}
+
+/// A sizing error worded with the user's flag (`--n2`, not `regression.n2`).
+fn design_flag_error(e: hyflight_flight::FlightError, a: &DesignArgs) -> CliError {
+    use hyflight_flight::FlightError as F;
+    let flag = |field: &str| -> Option<&'static str> {
+        Some(match field {
+            "gross_mass" => "--gross-mass",
+            "of_ratio" => "--of",
+            "propellant_mass_fraction" => "--propellant-fraction",
+            "swirl_number" => "--swirl",
+            "thrust_to_weight" => "--thrust-to-weight",
+            "design_isp" => "--isp",
+            "phi_in" => "--phi-in",
+            "go_max" => "--go-max",
+            "fuel_density" => "--fuel-density",
+            "oxidizer_density" => "--oxidizer-density",
+            "expansion_ratio" => "--expansion-ratio",
+            "regression.a0" => "--a0",
+            "regression.n1" => "--n1",
+            "regression.n2" => "--n2",
+            _ => return None,
+        })
+    };
+    let _ = a;
+    match &e {
+        F::OutOfRange {
+            field,
+            value,
+            bound,
+        }
+        | F::InfeasibleDesign {
+            what: field,
+            value,
+            bound,
+        } => match flag(field) {
+            Some(f) => CliError::input(f, format!("{value} is out of range: {bound}")),
+            None => e.into(),
+        },
+        _ => e.into(),
+    }
 }
 
 fn design_table(v: &SizedVehicle) -> String {
@@ -279,7 +320,7 @@ pub fn run_atmosphere(a: AtmosphereArgs) -> CliResult<()> {
             num(s.speed_of_sound_m_s)
         ));
     }
-    print!("{out}");
+    out!("{out}")?;
     Ok(())
 }
 
@@ -340,6 +381,11 @@ pub fn run_simulate(a: SimulateArgs) -> CliResult<()> {
         "case_file": a.case.display().to_string(),
         "case_sha256": scenario.sha256(),
         "unix_time_s": now,
+        "engine": case.engine.kind(),
+        "law": case.config.law,
+        "dt_s": case.config.dt_s,
+        "k_cd": case.vehicle.drag.k_cd(),
+        "reference_area_m2": case.vehicle.drag.reference_area_m2(),
     });
     summary["compare"] = match (&compared_scenario, &compared) {
         (Some(c), Some(o)) => serde_json::json!({
@@ -382,8 +428,8 @@ pub fn run_simulate(a: SimulateArgs) -> CliResult<()> {
     written?;
     figures?;
     output::write_text(&a.out.join("summary.json"), &summary_text)?;
-    report_flight(&scenario, &flight);
-    println!("  wrote {}", a.out.display());
+    report_flight(&scenario, &flight)?;
+    outln!("  wrote {}", a.out.display())?;
     Ok(())
 }
 
@@ -513,21 +559,21 @@ fn figures(
                 [(scenario.name(), h1), (cs.name(), h2)],
             )?;
         }
-        println!(
+        outln!(
             "{}: apogee {:.3} km (compared)",
             cs.name(),
             o.summary().apogee_m * 1e-3
-        );
+        )?;
     }
 
     Ok(())
 }
 
 /// The flight's summary on standard output.
-fn report_flight(scenario: &Scenario, flight: &Flight) {
+fn report_flight(scenario: &Scenario, flight: &Flight) -> CliResult<()> {
     let hybrid = flight.hybrid();
     let s = flight.summary();
-    println!(
+    outln!(
         "{}: apogee {:.3} km at {:.2} s, burn {:.3} s, max velocity {:.1} m/s, max q {:.1} kPa",
         scenario.name(),
         s.apogee_m * 1e-3,
@@ -535,17 +581,17 @@ fn report_flight(scenario: &Scenario, flight: &Flight) {
         s.burn_time_s,
         s.max_velocity_m_s,
         s.max_dynamic_pressure_pa * 1e-3
-    );
+    )?;
     if let Some(t) = s.surface_reached_s {
-        print!("  singular surface first reached at {t:.2} s");
+        out!("  singular surface first reached at {t:.2} s")?;
         match (s.singular_arc_start_s, s.singular_arc_end_s) {
-            (Some(a0), Some(a1)) => println!("; flown on it from {a0:.2} s to {a1:.2} s"),
-            _ => println!("; never flown on it"),
+            (Some(a0), Some(a1)) => outln!("; flown on it from {a0:.2} s to {a1:.2} s")?,
+            _ => outln!("; never flown on it")?,
         }
     }
     if let Some(h) = hybrid {
         let m = &h.metrics;
-        println!(
+        outln!(
             "  {} hybrid: averaged Isp {:.2} s, Sg {:.2}-{:.2}{}, O/F {:.3}-{:.3}, \
              weighted c* efficiency {:.2} %, throat-area growth {:.2} % (weighted {:.2} %), \
              deepest throttle {:.1} %",
@@ -567,8 +613,9 @@ fn report_flight(scenario: &Scenario, flight: &Flight) {
             100.0 * m.throat_area_growth_final,
             100.0 * m.throat_area_growth_weighted,
             100.0 * m.throttle_min
-        );
+        )?;
     }
+    Ok(())
 }
 
 /// motor.png/.svg of a hybrid flight: Sg, O/F (chamber and on board), η_c*, A_t/A_t,0, p_c and

@@ -98,11 +98,11 @@ pub fn run(a: Args) -> CliResult<()> {
             let path = dir.join(format!("{}.toml", campaign::case_file_stem(case)));
             output::write_text(&path, &campaign::case_file_text(case))?;
         }
-        println!(
+        outln!(
             "hyflight paper: wrote {} case files into {}",
             campaign.cases.len(),
             dir.display()
-        );
+        )?;
         return Ok(());
     }
     // The destination is checked before the campaign spends its time, and cleared of an earlier
@@ -195,15 +195,15 @@ pub fn run(a: Args) -> CliResult<()> {
             eprintln!("Appendix A law ({}) failed: {}", law_name(r.law), e.chain());
         }
     }
-    println!(
+    outln!(
         "hyflight paper: {} flights + Appendix A in {:.2} s ({:.2} s flying, {} threads) -> {}",
         runs.len(),
         total,
         flown,
         pool.current_num_threads(),
         a.out.display()
-    );
-    print_summary(runs);
+    )?;
+    print_summary(runs)?;
     if !failed.is_empty() || app_failed > 0 || folder_failures > 0 {
         return Err(CliError::CasesFailed {
             failed: failed.len() + app_failed + folder_failures,
@@ -549,17 +549,25 @@ fn gain_at_best(runs: &[CaseRun], m: f64) -> Option<Gain> {
     })
 }
 
-fn print_summary(runs: &[CaseRun]) {
-    println!(
+fn print_summary(runs: &[CaseRun]) -> CliResult<()> {
+    outln!(
         "{:>8} {:>5} {:>13} {:>10} {:>9} {:>8} {:>12} {:>9} {:>9}",
-        "mass kg", "O/F", "control", "apogee km", "Isp s", "burn s", "Sg", "eta_c* %", "dAt %"
-    );
+        "mass kg",
+        "O/F",
+        "control",
+        "apogee km",
+        "Isp s",
+        "burn s",
+        "Sg",
+        "eta_c* %",
+        "dAt %"
+    )?;
     for r in runs {
         let c = &r.case;
         match &r.result {
             Ok((f, _)) => {
                 let m = &f.metrics;
-                println!(
+                outln!(
                     "{:>8.0} {:>5.1} {:>13} {:>10.1} {:>9.2} {:>8.2} {:>12} {:>9.2} {:>9.2}",
                     c.sizing.gross_mass_kg,
                     c.sizing.of_ratio,
@@ -570,16 +578,17 @@ fn print_summary(runs: &[CaseRun]) {
                     format!("{:.2}-{:.2}", m.swirl_min, m.swirl_max),
                     100.0 * m.cstar_eff_weighted,
                     100.0 * m.throat_area_growth_final
-                );
+                )?;
             }
-            Err(e) => println!(
+            Err(e) => outln!(
                 "{:>8.0} {:>5.1} {:>13} FAILED: {e}",
                 c.sizing.gross_mass_kg,
                 c.sizing.of_ratio,
                 c.control.name()
-            ),
+            )?,
         }
     }
+    Ok(())
 }
 
 // ---------------------------------------------------------------------------------------------

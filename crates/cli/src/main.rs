@@ -2,6 +2,26 @@
 //!
 //! Every subcommand lives in its own module (`cmd_*.rs`); models live in the library crates.
 
+/// `println!` that returns an error (a full disk) instead of panicking: `outln!(...)?`.
+#[macro_export]
+macro_rules! outln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        writeln!(std::io::stdout().lock(), $($arg)*)
+            .map_err(|e| $crate::CliError::io("standard output", e))
+    }};
+}
+
+/// `print!` that returns an error instead of panicking: `out!(...)?`.
+#[macro_export]
+macro_rules! out {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        write!(std::io::stdout().lock(), $($arg)*)
+            .map_err(|e| $crate::CliError::io("standard output", e))
+    }};
+}
+
 mod cmd_flight;
 mod cmd_motor;
 mod cmd_paper;
@@ -45,6 +65,12 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    // A closed pipe (`hyflight atmosphere ... | head`) ends the process quietly, as Unix tools
+    // do, instead of an error at every write.
+    #[cfg(unix)]
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Rocket(a) => cmd_rocket::run(a),
@@ -57,12 +83,20 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e}");
+            // Each cause once: a cause whose text the message already holds is not repeated.
+            let mut said = e.to_string();
+            let mut text = format!("error: {said}\n");
             let mut source = std::error::Error::source(&e);
             while let Some(s) = source {
-                eprintln!("  caused by: {s}");
+                let m = s.to_string();
+                if !said.contains(&m) {
+                    text.push_str(&format!("  caused by: {m}\n"));
+                    said.push_str(&m);
+                }
                 source = s.source();
             }
+            use std::io::Write as _;
+            let _ = std::io::stderr().lock().write_all(text.as_bytes());
             ExitCode::FAILURE
         }
     }

@@ -163,7 +163,14 @@ fn design_table_and_json() {
 fn design_bad_input() {
     let o = run(&["design", "--gross-mass", "-5", "--of", "1.9"]);
     assert!(!o.status.success());
-    assert!(stderr(&o).contains("gross_mass"), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--gross-mass"), "{}", stderr(&o));
+    // The flags a case file would refuse are refused here too, by the same library check.
+    for (flag, v, needle) in [("--n2", "-1", "> 0"), ("--expansion-ratio", "1", "> 1")] {
+        let o = run(&["design", "--gross-mass", "2100", "--of", "1.9", flag, v]);
+        assert!(!o.status.success(), "{flag} {v}");
+        let e = stderr(&o);
+        assert!(e.contains(flag) && e.contains(needle), "{e}");
+    }
     let o = run(&[
         "design",
         "--gross-mass",
@@ -175,7 +182,7 @@ fn design_bad_input() {
     ]);
     assert!(!o.status.success());
     assert!(
-        stderr(&o).contains("infeasible") && stderr(&o).contains("lift off"),
+        stderr(&o).contains("--thrust-to-weight") && stderr(&o).contains("lift off"),
         "{}",
         stderr(&o)
     );
@@ -258,11 +265,18 @@ fn bad_case_wrong_unit_and_unknown_fields() {
     );
     bad_case(
         "unknown_field",
-        "[control]\n",
-        "[control]\nlaww = \"b\"\n",
+        "[throttle]\n",
+        "[throttle]\nlaww = \"b\"\n",
         &["laww"],
     );
     bad_case("law", "law = \"b\"", "law = \"c\"", &["law"]);
+    // The throttle law's old table name gets a message that names the new one.
+    bad_case(
+        "old_control_table",
+        "[throttle]\n",
+        "[control]\n",
+        &["control", "[throttle]"],
+    );
 }
 
 /// `--compare`: both Appendix A laws in one figure (the paper's Fig. 14) and both summaries.

@@ -111,13 +111,7 @@ impl SizingInputs {
                 bound: "must be in (0, 1)".into(),
             });
         }
-        if !self.regression.n2.is_finite() {
-            return Err(FlightError::OutOfRange {
-                field: "regression.n2",
-                value: self.regression.n2,
-                bound: "must be finite".into(),
-            });
-        }
+        positive("regression.n2", self.regression.n2)?;
         // Feasibility of the design (not only of the numbers).
         if self.thrust_to_weight <= 1.0 {
             return Err(FlightError::InfeasibleDesign {
@@ -133,11 +127,11 @@ impl SizingInputs {
                 bound: "the port must be wider than the throat (phi_in > 1)".into(),
             });
         }
-        if self.expansion_ratio < 1.0 {
+        if self.expansion_ratio <= 1.0 {
             return Err(FlightError::InfeasibleDesign {
                 what: "expansion_ratio",
                 value: self.expansion_ratio,
-                bound: "a nozzle exit cannot be smaller than its throat (>= 1)".into(),
+                bound: "a nozzle exit must be wider than its throat (> 1)".into(),
             });
         }
         Ok(())

@@ -40,6 +40,7 @@ mod solve;
 pub mod chamber;
 pub mod cstar;
 pub mod erosion;
+pub mod firing;
 pub mod fluid;
 pub mod injector;
 pub mod motor;

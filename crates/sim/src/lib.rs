@@ -26,6 +26,7 @@
 pub mod campaign;
 pub mod case;
 mod error;
+pub mod firing;
 pub mod output;
 pub mod paper;
 pub mod scenario;

@@ -42,6 +42,7 @@ mod equilibrium;
 mod error;
 mod rocket;
 mod species;
+pub mod stoichiometry;
 mod system;
 mod transport;
 
