@@ -1,6 +1,6 @@
 //! `hyflight rocket`: ideal rocket performance of a propellant pair (infinite-area combustor,
 //! chamber / throat / exits, frozen or shifting), printed as a CEA-like table or JSON, or a batch
-//! of cases from a CSV file computed in parallel.
+//! of cases from a CSV file (the library's streaming runner, `hyflight_thermo::batch`).
 //!
 //! ## Reference
 //! The model is `hyflight_thermo::RocketSystem::rocket` (NASA RP-1311 ch. 6 method); this module
@@ -8,14 +8,13 @@
 
 use crate::units::{parse_quantity, Dim};
 use crate::{CliError, CliResult};
+use hyflight_thermo::batch::{self, parse_products};
 use hyflight_thermo::{
-    Database, Exit, Flow, Products, Reactant, RocketSolution, RocketSystem, Station, ThermoError,
-    Transport, G0_M_S2,
+    fmt_num, Database, Exit, Flow, Products, Reactant, RocketSolution, RocketSystem, Station,
+    ThermoError, Transport, G0_M_S2,
 };
-use rayon::prelude::*;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 
 /// Standard sea-level pressure (Pa), the default ambient pressure.
 const P_SEA_LEVEL_PA: f64 = 101_325.0;
@@ -27,12 +26,24 @@ hyflight rocket --fuel H2 --oxidizer O2 --of 6 --pc 7MPa --area-ratio 10,50 --pr
 hyflight rocket --batch cases.csv --out results.csv"
 )]
 pub struct Args {
-    /// Fuel: a thermo.inp record name (e.g. C8H16,1-octene)
+    /// Fuel: a thermo.inp record name (e.g. C8H16,1-octene, Paraffin), or a label with --fuel-formula
     #[arg(long)]
     fuel: Option<String>,
-    /// Oxidizer: a thermo.inp record name (e.g. O2)
+    /// Oxidizer: a thermo.inp record name (e.g. O2, N2O), or a label with --oxidizer-formula
     #[arg(long)]
     oxidizer: Option<String>,
+    /// Fuel given by its formula as CEA writes it ("C 7.337 H 10.982 O 0.058"); needs --fuel-enthalpy
+    #[arg(long)]
+    fuel_formula: Option<String>,
+    /// Assigned enthalpy of the fuel at its temperature (J/mol, or "-58 kJ/mol"); overrides the record's
+    #[arg(long, allow_hyphen_values = true)]
+    fuel_enthalpy: Option<String>,
+    /// Oxidizer given by its formula ("N 2 O 1"); needs --oxidizer-enthalpy
+    #[arg(long)]
+    oxidizer_formula: Option<String>,
+    /// Assigned enthalpy of the oxidizer (J/mol, or "65.55 kJ/mol" for liquid N2O); overrides the record's
+    #[arg(long, allow_hyphen_values = true)]
+    oxidizer_enthalpy: Option<String>,
     /// Mixture ratio O/F (oxidizer mass / fuel mass)
     #[arg(long, allow_hyphen_values = true)]
     of: Option<f64>,
@@ -52,15 +63,15 @@ pub struct Args {
     /// Composition frozen at the chamber (default: shifting equilibrium)
     #[arg(long)]
     frozen: bool,
-    /// Product species: paper (the paper's 11), all (CEA's full set), or a quoted list "A B C"
-    #[arg(long, default_value = "paper")]
-    products: String,
-    /// Fuel inlet temperature (K)
-    #[arg(long, default_value = "298.15", allow_hyphen_values = true)]
-    fuel_temperature: String,
-    /// Oxidizer inlet temperature (K)
-    #[arg(long, default_value = "298.15", allow_hyphen_values = true)]
-    oxidizer_temperature: String,
+    /// Product species: paper (the paper's 11, the default), all (CEA's full set), or a quoted list "A B C"
+    #[arg(long)]
+    products: Option<String>,
+    /// Fuel inlet temperature (K; default 298.15)
+    #[arg(long, allow_hyphen_values = true)]
+    fuel_temperature: Option<String>,
+    /// Oxidizer inlet temperature (K; default 298.15)
+    #[arg(long, allow_hyphen_values = true)]
+    oxidizer_temperature: Option<String>,
     /// Ambient pressure for the delivered Isp and C_F (Pa or with a unit; default 101325 Pa)
     #[arg(long, allow_hyphen_values = true)]
     ambient_pressure: Option<String>,
@@ -74,10 +85,12 @@ pub struct Args {
     #[arg(long)]
     trans: Option<PathBuf>,
     /// Batch input CSV (columns fuel, fuel_temperature_K, oxidizer, oxidizer_temperature_K,
-    /// products, of, chamber_pressure_Pa, area_ratio, frozen)
+    /// products, of, chamber_pressure_Pa, area_ratio, frozen; optional fuel_formula,
+    /// fuel_enthalpy, oxidizer_formula, oxidizer_enthalpy). Every case is in the file: the
+    /// single-case flags are an error with --batch
     #[arg(long)]
     batch: Option<PathBuf>,
-    /// Batch output CSV
+    /// Batch output CSV (only with --batch; written to a temporary file, then renamed)
     #[arg(long)]
     out: Option<PathBuf>,
 }
@@ -133,59 +146,166 @@ impl Data {
 
     fn system(
         &self,
-        fuel: &str,
-        t_fuel_k: f64,
-        ox: &str,
-        t_ox_k: f64,
+        fuel: &Reactant,
+        ox: &Reactant,
         products: &Products,
     ) -> Result<RocketSystem, ThermoError> {
-        RocketSystem::new(
-            self.db(),
-            &Reactant::new(fuel, t_fuel_k),
-            &Reactant::new(ox, t_ox_k),
-            products,
-        )?
-        .with_transport(self.tr())
+        RocketSystem::new(self.db(), fuel, ox, products)?.with_transport(self.tr())
     }
 }
 
-/// `paper`, `all` or a whitespace-separated list of product names.
-fn parse_products(text: &str) -> Products {
-    match text.trim().to_ascii_lowercase().as_str() {
-        "paper" | "paper11" | "" => Products::Paper,
-        "all" => Products::All,
-        _ => Products::Named(text.split_whitespace().map(String::from).collect()),
+/// The command-line flag of a library field, so that errors name what the user typed.
+fn flag_of(field: &str) -> Option<&'static str> {
+    Some(match field {
+        "of" => "--of",
+        "pc_pa" | "p_pa" => "--pc",
+        "area_ratio" => "--area-ratio",
+        "pressure_ratio" => "--pressure-ratio",
+        "fuel temperature" => "--fuel-temperature",
+        "oxidizer temperature" => "--oxidizer-temperature",
+        "fuel enthalpy" => "--fuel-enthalpy",
+        "oxidizer enthalpy" => "--oxidizer-enthalpy",
+        "ambient_pa" => "--ambient-pressure",
+        _ => return None,
+    })
+}
+
+/// A library error with its fields renamed to flags.
+fn flagged(e: ThermoError) -> CliError {
+    CliError::Thermo(e.renamed(flag_of))
+}
+
+/// The flags of one case, which a batch (every case in its file) does not take.
+fn single_case_flags(args: &Args) -> Vec<&'static str> {
+    let mut v = Vec::new();
+    let mut given = |on: bool, flag: &'static str| {
+        if on {
+            v.push(flag);
+        }
+    };
+    given(args.fuel.is_some(), "--fuel");
+    given(args.oxidizer.is_some(), "--oxidizer");
+    given(args.fuel_formula.is_some(), "--fuel-formula");
+    given(args.fuel_enthalpy.is_some(), "--fuel-enthalpy");
+    given(args.oxidizer_formula.is_some(), "--oxidizer-formula");
+    given(args.oxidizer_enthalpy.is_some(), "--oxidizer-enthalpy");
+    given(args.of.is_some(), "--of");
+    given(args.pc.is_some(), "--pc");
+    given(!args.area_ratio.is_empty(), "--area-ratio");
+    given(!args.pressure_ratio.is_empty(), "--pressure-ratio");
+    given(args.frozen, "--frozen");
+    given(args.products.is_some(), "--products");
+    given(args.fuel_temperature.is_some(), "--fuel-temperature");
+    given(
+        args.oxidizer_temperature.is_some(),
+        "--oxidizer-temperature",
+    );
+    given(args.ambient_pressure.is_some(), "--ambient-pressure");
+    given(args.json, "--json");
+    v
+}
+
+/// A reactant from its flags: a record name, optionally with its own formula and enthalpy.
+fn reactant(
+    name: Option<&str>,
+    name_flag: &str,
+    formula: Option<&str>,
+    formula_flag: &str,
+    enthalpy: Option<&str>,
+    enthalpy_flag: &str,
+    t_k: f64,
+) -> CliResult<Reactant> {
+    let h = enthalpy
+        .map(|t| hyflight_thermo::parse_molar_enthalpy(enthalpy_flag, t))
+        .transpose()?;
+    match formula {
+        Some(f) => {
+            let formula = hyflight_thermo::parse_formula(f)
+                .map_err(|e| CliError::input(formula_flag, e.to_string()))?;
+            let h = h.ok_or_else(|| {
+                CliError::input(
+                    enthalpy_flag,
+                    format!("required with {formula_flag} (the reactant's assigned enthalpy, e.g. \"-58 kJ/mol\")"),
+                )
+            })?;
+            Ok(Reactant {
+                name: name.unwrap_or("user").to_string(),
+                temperature_k: t_k,
+                formula: Some(formula),
+                enthalpy_j_mol: Some(h),
+            })
+        }
+        None => {
+            let name = name.ok_or_else(|| {
+                CliError::input(
+                    name_flag,
+                    format!("required (or {formula_flag}, or use --batch)"),
+                )
+            })?;
+            let mut r = Reactant::new(name, t_k);
+            r.enthalpy_j_mol = h;
+            Ok(r)
+        }
     }
 }
 
 /// Run the subcommand.
 pub fn run(args: Args) -> CliResult<()> {
-    let data = Data::load(args.thermo.as_deref(), args.trans.as_deref())?;
     if let Some(batch) = &args.batch {
+        if let Some(flag) = single_case_flags(&args).first() {
+            return Err(CliError::input(
+                *flag,
+                "not taken with --batch: every case is in the batch file (its columns)",
+            ));
+        }
         let out = args.out.as_ref().ok_or_else(|| {
             CliError::input("--out", "a batch needs an output file (--out OUT.csv)")
         })?;
+        let data = Data::load(args.thermo.as_deref(), args.trans.as_deref())?;
         return run_batch(&data, batch, out);
     }
-    let need = |v: Option<&str>, flag: &str| {
-        v.map(str::to_string)
-            .ok_or_else(|| CliError::input(flag, "required (or use --batch)"))
-    };
-    let fuel = need(args.fuel.as_deref(), "--fuel")?;
-    let ox = need(args.oxidizer.as_deref(), "--oxidizer")?;
+    if args.out.is_some() {
+        return Err(CliError::input(
+            "--out",
+            "only with --batch (a single case prints to standard output)",
+        ));
+    }
+    let data = Data::load(args.thermo.as_deref(), args.trans.as_deref())?;
     let of = args
         .of
         .ok_or_else(|| CliError::input("--of", "required (or use --batch)"))?;
-    let pc_pa = parse_quantity("--pc", &need(args.pc.as_deref(), "--pc")?, Dim::Pressure)?;
+    let pc_text = args
+        .pc
+        .as_deref()
+        .ok_or_else(|| CliError::input("--pc", "required (or use --batch)"))?;
+    let pc_pa = parse_quantity("--pc", pc_text, Dim::Pressure)?;
     let t_fuel = parse_quantity(
         "--fuel-temperature",
-        &args.fuel_temperature,
+        args.fuel_temperature.as_deref().unwrap_or("298.15"),
         Dim::Temperature,
     )?;
     let t_ox = parse_quantity(
         "--oxidizer-temperature",
-        &args.oxidizer_temperature,
+        args.oxidizer_temperature.as_deref().unwrap_or("298.15"),
         Dim::Temperature,
+    )?;
+    let fuel = reactant(
+        args.fuel.as_deref(),
+        "--fuel",
+        args.fuel_formula.as_deref(),
+        "--fuel-formula",
+        args.fuel_enthalpy.as_deref(),
+        "--fuel-enthalpy",
+        t_fuel,
+    )?;
+    let ox = reactant(
+        args.oxidizer.as_deref(),
+        "--oxidizer",
+        args.oxidizer_formula.as_deref(),
+        "--oxidizer-formula",
+        args.oxidizer_enthalpy.as_deref(),
+        "--oxidizer-enthalpy",
+        t_ox,
     )?;
     let pa = match &args.ambient_pressure {
         Some(t) => parse_quantity("--ambient-pressure", t, Dim::Pressure)?,
@@ -194,11 +314,17 @@ pub fn run(args: Args) -> CliResult<()> {
     if pa.is_nan() || pa < 0.0 {
         return Err(CliError::input(
             "--ambient-pressure",
-            format!("{pa} Pa must be ≥ 0"),
+            format!("{} Pa must be ≥ 0", fmt_num(pa)),
         ));
     }
-    let products = parse_products(&args.products);
-    let sys = data.system(&fuel, t_fuel, &ox, t_ox, &products)?;
+    if exits_empty(&args) {
+        return Err(CliError::input(
+            "--area-ratio",
+            "give at least one exit (--area-ratio or --pressure-ratio)",
+        ));
+    }
+    let products = parse_products(args.products.as_deref().unwrap_or("paper"));
+    let sys = data.system(&fuel, &ox, &products).map_err(flagged)?;
     let mut exits: Vec<Exit> = args
         .area_ratio
         .iter()
@@ -210,16 +336,29 @@ pub fn run(args: Args) -> CliResult<()> {
     } else {
         Flow::Shifting
     };
-    let r = sys.rocket(of, pc_pa, &exits, flow, None)?;
+    let r = sys.rocket(of, pc_pa, &exits, flow, None).map_err(flagged)?;
+    // Delivered Isp at the ambient pressure: checked (ambient below the chamber pressure).
+    for k in 0..r.exits.len() {
+        r.checked_isp_m_s(k, pa).map_err(flagged)?;
+    }
+    let fuel_label = fuel.name.clone();
+    let ox_label = ox.name.clone();
     if args.json {
         println!(
             "{}",
-            serde_json::to_string_pretty(&json_report(&sys, &fuel, &ox, of, pa, &r))?
+            serde_json::to_string_pretty(&json_report(&sys, &fuel_label, &ox_label, of, pa, &r))?
         );
     } else {
-        print!("{}", table(&sys, &fuel, t_fuel, &ox, t_ox, of, pa, &r));
+        print!(
+            "{}",
+            table(&sys, &fuel_label, t_fuel, &ox_label, t_ox, of, pa, &r)
+        );
     }
     Ok(())
+}
+
+fn exits_empty(args: &Args) -> bool {
+    args.area_ratio.is_empty() && args.pressure_ratio.is_empty()
 }
 
 #[derive(serde::Serialize)]
@@ -507,227 +646,44 @@ fn table(
 }
 
 // ---------------------------------------------------------------------------------------------
-// Batch
-
-/// Input columns a batch needs.
-const BATCH_COLUMNS: [&str; 9] = [
-    "fuel",
-    "fuel_temperature_K",
-    "oxidizer",
-    "oxidizer_temperature_K",
-    "products",
-    "of",
-    "chamber_pressure_Pa",
-    "area_ratio",
-    "frozen",
-];
-
-/// Output columns appended to the input ones.
-const RESULT_COLUMNS: [&str; 10] = [
-    "chamber_temperature_K",
-    "chamber_molar_mass_kg_kmol",
-    "chamber_gamma_s",
-    "throat_temperature_K",
-    "throat_viscosity_Pa_s",
-    "exit_temperature_K",
-    "exit_pressure_Pa",
-    "cstar_m_s",
-    "isp_vacuum_m_s",
-    "error",
-];
-
-/// One batch case, parsed from its row.
-struct Case {
-    key: String,
-    fuel: String,
-    t_fuel: f64,
-    ox: String,
-    t_ox: f64,
-    products: String,
-    of: f64,
-    pc_pa: f64,
-    area_ratio: f64,
-    frozen: bool,
-}
-
-fn parse_case(rec: &csv::StringRecord, idx: &[usize; 9]) -> Result<Case, String> {
-    let get = |k: usize| rec.get(idx[k]).unwrap_or("").trim();
-    let num = |k: usize| -> Result<f64, String> {
-        get(k)
-            .parse::<f64>()
-            .map_err(|_| format!("{}: '{}' is not a number", BATCH_COLUMNS[k], get(k)))
-    };
-    let frozen = match get(8).to_ascii_lowercase().as_str() {
-        "1" | "true" | "yes" => true,
-        "0" | "false" | "no" | "" => false,
-        other => return Err(format!("frozen: '{other}' is not 0 or 1")),
-    };
-    let c = Case {
-        fuel: get(0).to_string(),
-        t_fuel: num(1)?,
-        ox: get(2).to_string(),
-        t_ox: num(3)?,
-        products: get(4).to_string(),
-        of: num(5)?,
-        pc_pa: num(6)?,
-        area_ratio: num(7)?,
-        frozen,
-        key: String::new(),
-    };
-    Ok(Case {
-        key: format!(
-            "{}\u{1f}{}\u{1f}{}\u{1f}{}\u{1f}{}",
-            c.fuel, c.t_fuel, c.ox, c.t_ox, c.products
-        ),
-        ..c
-    })
-}
-
-/// The result columns of one case (or its error).
-fn result_fields(r: &Result<RocketSolution, String>) -> Vec<String> {
-    match r {
-        Ok(r) => {
-            let e = &r.exits[0];
-            vec![
-                format!("{}", r.chamber.t_k),
-                format!("{}", r.chamber.molar_mass_kg_mol * 1e3),
-                format!("{}", r.chamber.gamma_s),
-                format!("{}", r.throat.t_k),
-                r.throat
-                    .viscosity_pa_s
-                    .map(|v| format!("{v:e}"))
-                    .unwrap_or_default(),
-                format!("{}", e.t_k),
-                format!("{}", e.p_pa),
-                format!("{}", r.cstar_m_s),
-                format!("{}", r.isp_vacuum_m_s(0)),
-                String::new(),
-            ]
-        }
-        Err(msg) => {
-            let mut v = vec![String::new(); RESULT_COLUMNS.len() - 1];
-            v.push(msg.clone());
-            v
-        }
-    }
-}
+// Batch: the library's streaming runner (hyflight_thermo::batch), with a progress bar.
 
 fn run_batch(data: &Data, input: &Path, output: &Path) -> CliResult<()> {
-    let csv_err = |path: &Path, e: csv::Error| CliError::Csv {
-        path: path.to_path_buf(),
-        source: e,
+    let total = std::fs::metadata(input).map(|m| m.len()).unwrap_or(0);
+    let bar = indicatif::ProgressBar::new(total);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{bar:40} {bytes}/{total_bytes} {msg} ({elapsed} / ~{duration})",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let mut hook = |p: &batch::Progress| {
+        bar.set_position(p.bytes_read);
+        bar.set_message(format!("{} rows, {} failed", p.rows, p.failed));
     };
-    let mut rdr = csv::ReaderBuilder::new()
-        .flexible(true)
-        .from_path(input)
-        .map_err(|e| csv_err(input, e))?;
-    let headers = rdr.headers().map_err(|e| csv_err(input, e))?.clone();
-    let mut idx = [0usize; 9];
-    for (k, col) in BATCH_COLUMNS.iter().enumerate() {
-        idx[k] = headers
-            .iter()
-            .position(|h| h.trim() == *col)
-            .ok_or_else(|| CliError::CaseFile {
-                path: input.to_path_buf(),
-                message: format!(
-                    "missing column '{col}' (needed: {}; order free, others ignored)",
-                    BATCH_COLUMNS.join(", ")
-                ),
-            })?;
+    let summary = batch::run_file(
+        data.db(),
+        data.tr(),
+        input,
+        output,
+        &batch::BatchOptions::default(),
+        &mut hook,
+    )?;
+    bar.finish_and_clear();
+    for (line, msg) in &summary.first_errors {
+        eprintln!("row {line}: {msg}");
     }
-    let records: Vec<csv::StringRecord> = rdr
-        .records()
-        .collect::<Result<_, _>>()
-        .map_err(|e| csv_err(input, e))?;
-    let cases: Vec<Result<Case, String>> = records.iter().map(|r| parse_case(r, &idx)).collect();
-
-    // One system per distinct (fuel, oxidizer, temperatures, products), built in parallel.
-    let mut keys: Vec<&Case> = Vec::new();
-    let mut seen = std::collections::HashSet::new();
-    for c in cases.iter().flatten() {
-        if seen.insert(c.key.as_str()) {
-            keys.push(c);
-        }
+    if summary.failed as usize > summary.first_errors.len() {
+        eprintln!(
+            "... and {} more (see the error column of {})",
+            summary.failed as usize - summary.first_errors.len(),
+            output.display()
+        );
     }
-    let systems: HashMap<String, Result<Arc<RocketSystem>, String>> = keys
-        .par_iter()
-        .map(|c| {
-            let s = data
-                .system(
-                    &c.fuel,
-                    c.t_fuel,
-                    &c.ox,
-                    c.t_ox,
-                    &parse_products(&c.products),
-                )
-                .map(Arc::new)
-                .map_err(|e| e.to_string());
-            (c.key.clone(), s)
-        })
-        .collect();
-
-    // Contiguous chunks in parallel; within a chunk, each case warm-starts from the previous
-    // one when it uses the same system and flow model.
-    let threads = rayon::current_num_threads().max(1);
-    let chunk = cases.len().div_ceil(threads * 8).max(1);
-    let results: Vec<Result<RocketSolution, String>> = cases
-        .par_chunks(chunk)
-        .flat_map_iter(|cs| {
-            let mut prev: Option<(String, bool, RocketSolution)> = None;
-            cs.iter()
-                .map(|c| {
-                    let c = c.as_ref().map_err(Clone::clone)?;
-                    let sys = systems
-                        .get(&c.key)
-                        .ok_or_else(|| "internal: no system".to_string())?
-                        .as_ref()
-                        .map_err(Clone::clone)?;
-                    let flow = if c.frozen {
-                        Flow::Frozen
-                    } else {
-                        Flow::Shifting
-                    };
-                    let warm = prev
-                        .as_ref()
-                        .filter(|(k, f, _)| *k == c.key && *f == c.frozen)
-                        .map(|(_, _, r)| r);
-                    let r = sys
-                        .rocket(c.of, c.pc_pa, &[Exit::AreaRatio(c.area_ratio)], flow, warm)
-                        .map_err(|e| e.to_string());
-                    if let Ok(sol) = &r {
-                        prev = Some((c.key.clone(), c.frozen, sol.clone()));
-                    }
-                    r
-                })
-                .collect::<Vec<_>>()
-        })
-        .collect();
-
-    let mut wtr = csv::Writer::from_path(output).map_err(|e| csv_err(output, e))?;
-    let mut head: Vec<&str> = headers.iter().collect();
-    head.extend(RESULT_COLUMNS);
-    wtr.write_record(&head).map_err(|e| csv_err(output, e))?;
-    let mut failed = 0;
-    for (rec, r) in records.iter().zip(&results) {
-        if let Err(msg) = r {
-            failed += 1;
-            if failed <= 20 {
-                eprintln!(
-                    "row {}: {msg}",
-                    rec.position().map(|p| p.line()).unwrap_or(0)
-                );
-            }
-        }
-        let mut fields: Vec<String> = rec.iter().map(str::to_string).collect();
-        fields.resize(headers.len(), String::new());
-        fields.extend(result_fields(r));
-        wtr.write_record(&fields).map_err(|e| csv_err(output, e))?;
-    }
-    wtr.flush().map_err(|e| CliError::io(output, e))?;
-    if failed > 0 {
+    if summary.failed > 0 {
         return Err(CliError::CasesFailed {
-            failed,
-            total: records.len(),
+            failed: summary.failed as usize,
+            total: summary.rows as usize,
         });
     }
     Ok(())

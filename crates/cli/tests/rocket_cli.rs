@@ -184,7 +184,7 @@ fn rocket_negative_values_name_the_field_and_bound() {
     for (flag, value, expect) in [
         ("--of", "-1", "of = -1"),
         ("--pc", "-3e6", "must be"),
-        ("--area-ratio", "0.5", "area_ratio = 0.5"),
+        ("--area-ratio", "0.5", "--area-ratio = 0.5"),
     ] {
         let mut args = vec![
             "rocket",
@@ -206,4 +206,282 @@ fn rocket_negative_values_name_the_field_and_bound() {
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(err.contains(expect), "{flag} {value}: {err}");
     }
+}
+
+fn rocket(extra: &[&str]) -> (bool, String, String) {
+    let mut args = vec!["rocket"];
+    args.extend_from_slice(extra);
+    let o = bin().args(&args).output().unwrap();
+    (
+        o.status.success(),
+        String::from_utf8_lossy(&o.stdout).into_owned(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+const OCTENE: [&str; 4] = ["--fuel", "C8H16,1-octene", "--oxidizer", "O2"];
+
+#[test]
+fn rocket_no_silent_wrong_answers() {
+    // (extra flags, text the error must contain)
+    let cases: [(&[&str], &[&str]); 8] = [
+        (
+            &["--of", "2", "--pc", "30 bar", "--pressure-ratio", "1.0001"],
+            &["--pressure-ratio = 1.0001", "pc/p* = 1.74"],
+        ),
+        (
+            &[
+                "--of",
+                "2",
+                "--pc",
+                "30 bar",
+                "--pressure-ratio",
+                "1.5",
+                "--frozen",
+            ],
+            &["--pressure-ratio = 1.5", "pc/p* = 1.79"],
+        ),
+        (
+            &["--of", "1e-15", "--pc", "30 bar", "--area-ratio", "5"],
+            &["--of = 1e-15", "1e-6"],
+        ),
+        (
+            &["--of", "2", "--pc", "1e308", "--area-ratio", "5"],
+            &["--pc = 1e308", "≤ 1e9 Pa"],
+        ),
+        (
+            &[
+                "--of",
+                "2",
+                "--pc",
+                "30 bar",
+                "--area-ratio",
+                "5",
+                "--ambient-pressure",
+                "31 bar",
+            ],
+            &[
+                "--ambient-pressure = 3100000",
+                "below the chamber pressure 3000000 Pa",
+            ],
+        ),
+        (
+            &[
+                "--of",
+                "2",
+                "--pc",
+                "30 bar",
+                "--area-ratio",
+                "5000",
+                "--frozen",
+            ],
+            &["exit 1: T = ", "below the product data range (≥ 200 K)"],
+        ),
+        (
+            &[
+                "--of",
+                "2",
+                "--pc",
+                "30 bar",
+                "--area-ratio",
+                "5",
+                "--products",
+                "CO2 H2O",
+            ],
+            &["cannot hold the reactants' elements at O/F = 2"],
+        ),
+        (
+            &[
+                "--of",
+                "2",
+                "--pc",
+                "30 bar",
+                "--area-ratio",
+                "5",
+                "--fuel-temperature",
+                "-5",
+            ],
+            &["--fuel-temperature = -5"],
+        ),
+    ];
+    for (extra, expect) in cases {
+        let mut args = OCTENE.to_vec();
+        args.extend_from_slice(extra);
+        let (ok, out, err) = rocket(&args);
+        assert!(!ok, "{extra:?} succeeded: {out}");
+        for e in expect {
+            assert!(err.contains(e), "{extra:?}: '{e}' not in {err}");
+        }
+        assert!(!err.contains("0000000000000"), "{err}");
+    }
+    // Shifting below the data floor: the same rule as frozen.
+    let (ok, _, err) = rocket(&[
+        "--fuel",
+        "H2",
+        "--oxidizer",
+        "O2",
+        "--of",
+        "8",
+        "--pc",
+        "100 bar",
+        "--pressure-ratio",
+        "1e9",
+    ]);
+    assert!(
+        !ok && err.contains("exit 1: T = ") && err.contains("below the product data"),
+        "{err}"
+    );
+}
+
+#[test]
+fn rocket_batch_and_single_flags_do_not_mix() {
+    let (ok, _, err) = rocket(&["--batch", "in.csv", "--out", "o.csv", "--frozen"]);
+    assert!(
+        !ok && err.contains("--frozen: not taken with --batch"),
+        "{err}"
+    );
+    let (ok, _, err) = rocket(&["--batch", "in.csv", "--out", "o.csv", "--of", "2"]);
+    assert!(!ok && err.contains("--of: not taken with --batch"), "{err}");
+    let (ok, _, err) = rocket(&["--batch", "in.csv", "--out", "o.csv", "--products", "all"]);
+    assert!(
+        !ok && err.contains("--products: not taken with --batch"),
+        "{err}"
+    );
+    let mut args = OCTENE.to_vec();
+    args.extend_from_slice(&[
+        "--of",
+        "2",
+        "--pc",
+        "3e6",
+        "--area-ratio",
+        "5",
+        "--out",
+        "x.csv",
+    ]);
+    let (ok, _, err) = rocket(&args);
+    assert!(!ok && err.contains("--out: only with --batch"), "{err}");
+}
+
+/// NASA CEA 3.3.4, data/reference/cea_user_reactants.csv: Paraffin (thermo.inp record) / liquid
+/// N2O at an assigned 65.55 kJ/mol, O/F 7.5, 20 bar, ε 25, shifting; and the user wax formula.
+#[test]
+fn val_cea_user_reactant_cli_paraffin_n2o_and_wax_formula() {
+    let (ok, out, err) = rocket(&[
+        "--fuel",
+        "Paraffin",
+        "--oxidizer",
+        "N2O",
+        "--oxidizer-enthalpy",
+        "65.55 kJ/mol",
+        "--of",
+        "7.5",
+        "--pc",
+        "20 bar",
+        "--area-ratio",
+        "25",
+        "--products",
+        "all",
+        "--json",
+    ]);
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let close = |a: f64, b: f64| ((a - b) / b).abs() < 1e-3;
+    let ref_row = reference_row("Paraffin", 7.5, 20.0, 25.0);
+    assert!(
+        close(v["stations"][0]["t_k"].as_f64().unwrap(), ref_row.0),
+        "{out}"
+    );
+    assert!(close(v["cstar_m_s"].as_f64().unwrap(), ref_row.1));
+    assert!(close(
+        v["stations"][2]["isp_vacuum_m_s"].as_f64().unwrap(),
+        ref_row.2
+    ));
+    let (ok, out, err) = rocket(&[
+        "--fuel",
+        "wax",
+        "--fuel-formula",
+        "C 7.337 H 10.982 O 0.058",
+        "--fuel-enthalpy",
+        "-58 kJ/mol",
+        "--oxidizer",
+        "N2O",
+        "--oxidizer-enthalpy",
+        "65550",
+        "--of",
+        "7.5",
+        "--pc",
+        "30 bar",
+        "--area-ratio",
+        "25",
+        "--products",
+        "all",
+        "--json",
+    ]);
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let ref_row = reference_row("wax", 7.5, 30.0, 25.0);
+    assert!(
+        close(v["stations"][0]["t_k"].as_f64().unwrap(), ref_row.0),
+        "{out}"
+    );
+    assert!(close(
+        v["stations"][2]["isp_vacuum_m_s"].as_f64().unwrap(),
+        ref_row.2
+    ));
+    // A formula without its enthalpy, and a bad unit, name the flag.
+    let (ok, _, err) = rocket(&[
+        "--fuel-formula",
+        "C 1 H 2",
+        "--oxidizer",
+        "O2",
+        "--of",
+        "3",
+        "--pc",
+        "3e6",
+        "--area-ratio",
+        "5",
+    ]);
+    assert!(
+        !ok && err.contains("--fuel-enthalpy: required with --fuel-formula"),
+        "{err}"
+    );
+    let (ok, _, err) = rocket(&[
+        "--fuel-formula",
+        "C 1 H 2",
+        "--fuel-enthalpy",
+        "-20 kJ/kg",
+        "--oxidizer",
+        "O2",
+        "--of",
+        "3",
+        "--pc",
+        "3e6",
+        "--area-ratio",
+        "5",
+    ]);
+    assert!(
+        !ok && err.contains("--fuel-enthalpy: unit 'kj/kg'"),
+        "{err}"
+    );
+}
+
+/// (Tc, c*, Ivac) of the shifting row of cea_user_reactants.csv with oxidizer N2O(L).
+fn reference_row(fuel: &str, of: f64, pc_bar: f64, eps: f64) -> (f64, f64, f64) {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../data/reference/cea_user_reactants.csv");
+    let (h, rows) = read_csv(&path);
+    let col = |n: &str| h.iter().position(|c| c == n).unwrap();
+    let f = |r: &Vec<String>, n: &str| r[col(n)].parse::<f64>().unwrap();
+    let r = rows
+        .iter()
+        .find(|r| {
+            r[col("fuel")] == fuel
+                && r[col("oxidizer")] == "N2O(L)"
+                && f(r, "of") == of
+                && f(r, "pc_bar") == pc_bar
+                && f(r, "area_ratio") == eps
+                && f(r, "frozen") == 0.0
+        })
+        .unwrap();
+    (f(r, "Tc"), f(r, "cstar"), f(r, "ivac"))
 }

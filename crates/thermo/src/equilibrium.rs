@@ -34,6 +34,10 @@ use crate::{ThermoError, R_J_MOL_K};
 
 /// Standard-state pressure of the NASA-9 data (Pa).
 pub const P_STANDARD_PA: f64 = 1e5;
+/// Smallest O/F accepted (below it the oxidizer's elements are traces).
+pub const OF_MIN: f64 = 1e-6;
+/// Largest O/F accepted (above it the fuel's elements are traces).
+pub const OF_MAX: f64 = 1e6;
 /// Trace threshold: gases with ln(n_j/n) < −SIZE (x < 1.8e-35) are left out of the Newton sums
 /// (still updated). RP-1311 §3.3 uses ln 1e8 = 18.42 and CEA widens it to 80 after a singular
 /// matrix; starting at 80 keeps species down to 1e-35 in the element balance, so the reported
@@ -368,9 +372,14 @@ impl RocketSystem {
         }
     }
 
-    fn check_of_p(&self, of: f64, p_pa: f64) -> Result<(), ThermoError> {
-        if !(of.is_finite() && of > 0.0) {
-            return Err(ThermoError::range("of", of, "O/F must be finite and > 0"));
+    pub(crate) fn check_of_p(&self, of: f64, p_pa: f64) -> Result<(), ThermoError> {
+        if !(of.is_finite() && (OF_MIN..=OF_MAX).contains(&of)) {
+            return Err(ThermoError::range(
+                "of",
+                of,
+                "O/F must be finite, within 1e-6–1e6 (beyond, one propellant's elements are \
+                 traces that make the element balance ill-conditioned)",
+            ));
         }
         if !(p_pa.is_finite() && p_pa > 0.0) {
             return Err(ThermoError::range(
@@ -488,6 +497,7 @@ impl RocketSystem {
         Scratch::with(self.names.len(), |sc| {
             self.solve_with(eq, of, p_pa, problem, warm, sc)
         })
+        .map_err(|e| self.explain_failure(of, e))
     }
 
     fn solve_with(

@@ -22,7 +22,8 @@
 //! - `transport`: the trans.inp parser and CEA's mixture viscosity rule;
 //! - `system`: a fuel, an oxidizer and the product set, with the element matrix;
 //! - `equilibrium`: Gibbs minimization (TP, HP, SP), warm starts, derivatives and γ_s;
-//! - `rocket`: the infinite-area-combustor nozzle (frozen and shifting), c*, C_F, Isp.
+//! - `rocket`: the infinite-area-combustor nozzle (frozen and shifting), c*, C_F, Isp;
+//! - `batch`: CSV batches of rocket cases, streamed in chunks, solved in parallel, in order.
 //!
 //! Validated against NASA CEA 3.3.4 (`data/reference/*.csv`, tests `val_cea_*`): chamber,
 //! throat and exit temperature, molar mass, c* and vacuum Isp within 0.1 % on every row.
@@ -37,6 +38,7 @@
 #![allow(clippy::needless_range_loop)]
 #![warn(missing_docs)]
 
+pub mod batch;
 mod database;
 mod equilibrium;
 mod error;
@@ -46,11 +48,14 @@ mod system;
 mod transport;
 
 pub use database::Database;
-pub use equilibrium::{Equilibrium, Problem, P_STANDARD_PA};
-pub use error::ThermoError;
-pub use rocket::{Exit, Flow, RocketSolution, Station};
+pub use equilibrium::{Equilibrium, Problem, OF_MAX, OF_MIN, P_STANDARD_PA};
+pub use error::{fmt_num, ThermoError};
+pub use rocket::{Exit, Flow, RocketSolution, Station, PC_MAX_PA};
 pub use species::{Interval, Phase, Species, TPowers, Thermo};
-pub use system::{Products, Reactant, RocketSystem, PAPER_PRODUCTS};
+pub use system::{
+    atomic_weight_kg_mol, parse_formula, parse_molar_enthalpy, Products, Reactant, RocketSystem,
+    PAPER_PRODUCTS,
+};
 pub use transport::{Transport, ViscosityFit};
 
 /// Universal gas constant (J/(mol K)), MODEL.md §0 (CODATA 2018).

@@ -20,6 +20,10 @@ use crate::species::Thermo;
 use crate::system::RocketSystem;
 use crate::{ThermoError, R_J_MOL_K};
 
+/// Highest chamber pressure accepted (Pa): far beyond where ideal gases hold, low enough that no
+/// derived number overflows.
+pub const PC_MAX_PA: f64 = 1e9;
+
 /// Flow model of the expansion.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Flow {
@@ -121,6 +125,30 @@ impl RocketSolution {
         self.isp_vacuum_m_s(exit) - ambient_pa * e.area_ratio * self.cstar_m_s / self.pc_pa
     }
 
+    /// Specific impulse (m/s) at ambient pressure `ambient_pa`, checked: the ambient pressure must
+    /// be finite, ≥ 0 and below the chamber pressure (else the "Isp" is a negative number with no
+    /// meaning). Errors name `ambient_pa`.
+    pub fn checked_isp_m_s(&self, exit: usize, ambient_pa: f64) -> Result<f64, ThermoError> {
+        if !(ambient_pa.is_finite() && ambient_pa >= 0.0 && ambient_pa < self.pc_pa) {
+            return Err(ThermoError::range(
+                "ambient_pa",
+                ambient_pa,
+                format!(
+                    "ambient pressure must be finite, ≥ 0 and below the chamber pressure {} Pa",
+                    crate::error::fmt_num(self.pc_pa)
+                ),
+            ));
+        }
+        if exit >= self.exits.len() {
+            return Err(ThermoError::range(
+                "exit",
+                exit as f64,
+                format!("there are {} exits", self.exits.len()),
+            ));
+        }
+        Ok(self.isp_m_s(exit, ambient_pa))
+    }
+
     /// Thrust coefficient at ambient pressure `ambient_pa`.
     pub fn cf(&self, exit: usize, ambient_pa: f64) -> f64 {
         self.isp_m_s(exit, ambient_pa) / self.cstar_m_s
@@ -204,7 +232,7 @@ impl<'a> Frozen<'a> {
     }
 
     /// Temperature at pressure `p` on the isentrope (Newton on ln T, ds/dln T = cp).
-    fn t_at_p(&mut self, p: f64, s_target: f64, t0: f64) -> Option<FState> {
+    fn t_at_p(&mut self, p: f64, s_target: f64, t0: f64) -> Result<FState, f64> {
         let mut t = t0;
         for _ in 0..60 {
             let st = self.at_t(t, s_target);
@@ -217,10 +245,10 @@ impl<'a> Frozen<'a> {
                 let mut s = self.at_t(t, s_target);
                 s.p = p;
                 s.rho = p / (self.n_gas * R_J_MOL_K * t);
-                return Some(s);
+                return Ok(s);
             }
         }
-        None
+        Err(t)
     }
 }
 
@@ -451,13 +479,143 @@ impl RocketSystem {
                 _ => {}
             }
         }
+        if !(pc_pa.is_finite() && pc_pa > 0.0 && pc_pa <= PC_MAX_PA) {
+            return Err(ThermoError::range(
+                "pc_pa",
+                pc_pa,
+                format!(
+                    "chamber pressure must be finite, > 0 and ≤ {} Pa (ideal gases)",
+                    crate::error::fmt_num(PC_MAX_PA)
+                ),
+            ));
+        }
         let chamber_eq = self.hp(of, pc_pa, None, warm.map(|w| &w.chamber_eq))?;
         let h_c = chamber_eq.h_j_kg;
         let s_c = chamber_eq.s_j_kg_k;
-        match flow {
+        let r = match flow {
             Flow::Frozen => self.rocket_frozen(chamber_eq, pc_pa, exits, warm, h_c, s_c),
             Flow::Shifting => self.rocket_shifting(chamber_eq, pc_pa, exits, warm, h_c, s_c),
+        }?;
+        self.check_solution(&r, exits)?;
+        Ok(r)
+    }
+
+    /// A station's failure explained: a solve that failed below the product data's lowest
+    /// temperature is the expansion leaving the data (the same error for frozen and shifting).
+    fn station_error(&self, station: String, e: ThermoError) -> ThermoError {
+        let t_min = self.t_data_k.0;
+        match e {
+            ThermoError::TemperatureOutOfRange { t_k, .. }
+            | ThermoError::NotConverged { t_k, .. }
+                if t_k < t_min =>
+            {
+                ThermoError::BelowDataRange {
+                    station,
+                    t_k,
+                    t_min_k: t_min,
+                }
+            }
+            e => e,
         }
+    }
+
+    /// The checks every solution passes before it is returned: pressure-ratio exits are
+    /// supersonic (pc/pe ≥ pc/p*), every station lies within the product data (frozen and
+    /// shifting alike), and every reported number is finite.
+    fn check_solution(&self, r: &RocketSolution, exits: &[Exit]) -> Result<(), ThermoError> {
+        use crate::error::fmt_num;
+        let pc_pt = r.pc_pa / r.throat.p_pa;
+        for e in exits {
+            if let Exit::PressureRatio(ratio) = *e {
+                // The throat's pressure ratio is converged to ~1e-9; a ratio below it would be
+                // a subsonic "exit".
+                if ratio < pc_pt * (1.0 - 1e-9) {
+                    return Err(ThermoError::range(
+                        "pressure_ratio",
+                        ratio,
+                        format!(
+                            "pc/pe must be ≥ the throat's pc/p* = {:.4} (a lower ratio is a \
+                             subsonic exit)",
+                            pc_pt
+                        ),
+                    ));
+                }
+            }
+        }
+        let t_min = self.t_data_k.0;
+        let stations = std::iter::once(("throat".to_string(), &r.throat)).chain(
+            r.exits
+                .iter()
+                .enumerate()
+                .map(|(k, s)| (format!("exit {}", k + 1), s)),
+        );
+        for (name, st) in stations {
+            if st.t_k < t_min - crate::species::T_RANGE_TOL_K {
+                return Err(ThermoError::BelowDataRange {
+                    station: name,
+                    t_k: st.t_k,
+                    t_min_k: t_min,
+                });
+            }
+        }
+        let context = || {
+            format!(
+                "O/F = {}, pc = {} Pa",
+                fmt_num(r.chamber_eq.of),
+                fmt_num(r.pc_pa)
+            )
+        };
+        let nf = |field: String, value: f64| ThermoError::NotFinite {
+            field,
+            value,
+            context: context(),
+        };
+        if !r.cstar_m_s.is_finite() {
+            return Err(nf("cstar_m_s".into(), r.cstar_m_s));
+        }
+        let all = std::iter::once(("chamber".to_string(), &r.chamber))
+            .chain(std::iter::once(("throat".to_string(), &r.throat)))
+            .chain(
+                r.exits
+                    .iter()
+                    .enumerate()
+                    .map(|(k, s)| (format!("exit {}", k + 1), s)),
+            );
+        for (name, st) in all {
+            let fields = [
+                ("t_k", st.t_k),
+                ("p_pa", st.p_pa),
+                ("density_kg_m3", st.density_kg_m3),
+                ("h_j_kg", st.h_j_kg),
+                ("s_j_kg_k", st.s_j_kg_k),
+                ("molar_mass_kg_mol", st.molar_mass_kg_mol),
+                ("gamma_s", st.gamma_s),
+                ("sound_speed_m_s", st.sound_speed_m_s),
+                ("velocity_m_s", st.velocity_m_s),
+                ("mach", st.mach),
+                ("cp_j_kg_k", st.cp_j_kg_k),
+                ("viscosity_pa_s", st.viscosity_pa_s.unwrap_or(0.0)),
+            ];
+            for (f, v) in fields {
+                if !v.is_finite() {
+                    return Err(nf(format!("{name} {f}"), v));
+                }
+            }
+            // The chamber's area ratio is infinite by definition (infinite-area combustor).
+            if name != "chamber" && !st.area_ratio.is_finite() {
+                return Err(nf(format!("{name} area_ratio"), st.area_ratio));
+            }
+            if let Some(x) = st.mole_fractions.iter().find(|x| !x.is_finite()) {
+                return Err(nf(format!("{name} mole fraction"), *x));
+            }
+        }
+        for k in 0..r.exits.len() {
+            let v = r.isp_vacuum_m_s(k);
+            if !v.is_finite() {
+                return Err(nf(format!("exit {} isp_vacuum_m_s", k + 1), v));
+            }
+        }
+        Ok(())
     }
 
     fn rocket_frozen(
@@ -524,8 +682,12 @@ impl RocketSystem {
                     let pe = pc_pa / r;
                     let g = th.gamma;
                     let t0 = warm_t.unwrap_or(tc * (1.0 / r).powf((g - 1.0) / g));
-                    fz.t_at_p(pe, s_c, t0)
-                        .ok_or_else(|| not_conv("frozen exit", t0, pe))?
+                    fz.t_at_p(pe, s_c, t0).map_err(|t_last| {
+                        self.station_error(
+                            format!("exit {}", k + 1),
+                            not_conv("frozen exit", t_last, pe),
+                        )
+                    })?
                 }
                 Exit::AreaRatio(eps) => {
                     if eps == 1.0 {
@@ -535,7 +697,12 @@ impl RocketSystem {
                             .filter(|x| *x < th.t)
                             .unwrap_or_else(|| th.t * perfect_gas_t_ratio(eps, th.gamma));
                         self.frozen_area_ratio(&mut fz, s_c, h_c, g_t, eps, t0, th.t)
-                            .ok_or_else(|| not_conv("frozen exit", t0, pc_pa))?
+                            .ok_or_else(|| {
+                                self.station_error(
+                                    format!("exit {}", k + 1),
+                                    not_conv("frozen exit", t0, pc_pa),
+                                )
+                            })?
                     }
                 }
             };
@@ -712,10 +879,11 @@ impl RocketSystem {
         let mut last = throat_eq.clone();
         for (k, e) in exits.iter().enumerate() {
             let w_eq = warm.map(|w| &w.station_eqs[k + 1]);
+            let station = || format!("exit {}", k + 1);
             let eq = match *e {
-                Exit::PressureRatio(r) => {
-                    self.sp(of, s_c, pc_pa / r, Some(w_eq.unwrap_or(&last)))?
-                }
+                Exit::PressureRatio(r) => self
+                    .sp(of, s_c, pc_pa / r, Some(w_eq.unwrap_or(&last)))
+                    .map_err(|e| self.station_error(station(), e))?,
                 Exit::AreaRatio(eps) if eps <= 1.0 => throat_eq.clone(),
                 Exit::AreaRatio(eps) => {
                     let lnp0 = match w_eq {
@@ -734,7 +902,8 @@ impl RocketSystem {
                         lnp0,
                         p_t,
                         w_eq.unwrap_or(&last),
-                    )?
+                    )
+                    .map_err(|e| self.station_error(station(), e))?
                 }
             };
             last = eq.clone();

@@ -15,14 +15,14 @@ fn paper() -> RocketSystem {
 #[test]
 fn of_must_be_positive() {
     let sys = paper();
-    for of in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+    for of in [0.0, -1.0, f64::NAN, f64::INFINITY, 1e-15, 1e308] {
         let e = sys.hp(of, 3e6, None, None).unwrap_err();
         assert!(
             matches!(e, ThermoError::OutOfRange { field: "of", .. }),
             "{e:?}"
         );
         assert!(
-            e.to_string().contains("of = ") && e.to_string().contains("> 0"),
+            e.to_string().contains("of = ") && e.to_string().contains("within 1e-6–1e6"),
             "{e}"
         );
         assert!(sys
@@ -44,7 +44,10 @@ fn pressure_must_be_positive() {
         let e = sys
             .rocket(2.0, p, &[Exit::AreaRatio(5.0)], Flow::Shifting, None)
             .unwrap_err();
-        assert!(e.to_string().contains("p_pa"), "{e}");
+        assert!(
+            e.to_string().contains("pc_pa") && e.to_string().contains("> 0"),
+            "{e}"
+        );
     }
 }
 
