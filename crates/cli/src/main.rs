@@ -31,7 +31,7 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Rocket performance of a propellant pair (chamber, throat, exit), like NASA CEA's rocket problem
-    Rocket(cmd_rocket::Args),
+    Rocket(Box<cmd_rocket::Args>),
     /// Conceptual sizing of a hybrid sounding rocket (MODEL.md §7)
     Design(cmd_flight::DesignArgs),
     /// Standard atmosphere at the given geometric altitudes (m), as CSV
@@ -47,7 +47,7 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Rocket(a) => cmd_rocket::run(a),
+        Command::Rocket(a) => cmd_rocket::run(*a),
         Command::Design(a) => cmd_flight::run_design(a),
         Command::Atmosphere(a) => cmd_flight::run_atmosphere(a),
         Command::Simulate(a) => cmd_flight::run_simulate(a),

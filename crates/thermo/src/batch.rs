@@ -625,7 +625,7 @@ pub fn run<R: Read, W: Write>(
                     if summary.first_errors.len() < opts.keep_errors {
                         summary.first_errors.push((row.line, msg.clone()));
                     }
-                    fields.extend(std::iter::repeat(String::new()).take(RESULT_COLUMNS.len() - 1));
+                    fields.resize(fields.len() + RESULT_COLUMNS.len() - 1, String::new());
                     fields.push(msg);
                 }
             }

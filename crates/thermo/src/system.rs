@@ -172,7 +172,7 @@ pub fn parse_formula(text: &str) -> Result<Vec<(String, f64)>, ThermoError> {
             "is empty (expected e.g. \"C 7.337 H 10.982 O 0.058\")".into()
         ));
     }
-    if tokens.len() % 2 != 0 {
+    if tokens.chunks(2).any(|p| p.len() != 2) {
         return Err(bad(
             "needs pairs of an element symbol and its amount (e.g. \"C 7.337 H 10.982\")".into(),
         ));

@@ -61,22 +61,50 @@ fn enthalpy_cell() -> impl Strategy<Value = String> {
     ]
 }
 
+/// Mostly a good value (so that most rows reach the solver), sometimes a nasty one.
+fn mostly(good: BoxedStrategy<String>, nasty: BoxedStrategy<String>) -> BoxedStrategy<String> {
+    prop_oneof![14 => good, 1 => nasty].boxed()
+}
+
+fn pick(v: &[&'static str]) -> BoxedStrategy<String> {
+    prop::sample::select(v.to_vec())
+        .prop_map(String::from)
+        .boxed()
+}
+
+fn range(lo: f64, hi: f64) -> BoxedStrategy<String> {
+    (lo..hi).prop_map(|v| v.to_string()).boxed()
+}
+
 fn row() -> impl Strategy<Value = Vec<String>> {
     (
-        (name_cell(), number_cell(), name_cell(), number_cell()),
         (
-            prop::sample::select(vec!["paper", "all", "", "CO2 H2O", "O2 Xx", "H2O"])
-                .prop_map(String::from),
-            prop_oneof![number_cell(), (0.5f64..8.0).prop_map(|v| v.to_string())],
-            prop_oneof![number_cell(), (1e4f64..2e7).prop_map(|v| v.to_string())],
-            prop_oneof![number_cell(), (1.0f64..80.0).prop_map(|v| v.to_string())],
-            prop::sample::select(vec!["0", "1", "", "yes", "2", "-1"]).prop_map(String::from),
+            mostly(
+                pick(&["C8H16,1-octene", "H2", "CH4", "Paraffin"]),
+                name_cell().boxed(),
+            ),
+            mostly(pick(&["298.15"]), number_cell().boxed()),
+            mostly(pick(&["O2", "N2O"]), name_cell().boxed()),
+            mostly(
+                prop_oneof![pick(&["298.15"]), range(250.0, 900.0)].boxed(),
+                number_cell().boxed(),
+            ),
         ),
         (
-            formula_cell(),
-            enthalpy_cell(),
-            formula_cell(),
-            enthalpy_cell(),
+            mostly(
+                pick(&["paper", "all", "all"]),
+                pick(&["", "CO2 H2O", "O2 Xx", "H2O", "junk"]),
+            ),
+            mostly(range(0.3, 9.0), number_cell().boxed()),
+            mostly(range(1e4, 2e7), number_cell().boxed()),
+            mostly(range(1.0, 80.0), number_cell().boxed()),
+            mostly(pick(&["0", "1"]), pick(&["", "yes", "2", "-1", "x"])),
+        ),
+        (
+            mostly(pick(&[""]), formula_cell().boxed()),
+            mostly(pick(&["", "-58 kJ/mol"]), enthalpy_cell().boxed()),
+            mostly(pick(&[""]), formula_cell().boxed()),
+            mostly(pick(&["", "65.55 kJ/mol"]), enthalpy_cell().boxed()),
         ),
     )
         .prop_map(
