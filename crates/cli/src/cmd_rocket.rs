@@ -479,7 +479,10 @@ fn table(
     );
     let _ = writeln!(
         s,
-        "fuel {fuel} ({t_fuel} K)   oxidizer {ox} ({t_ox} K)   O/F = {of}   pc = {:.6} bar",
+        "fuel {fuel} ({} K)   oxidizer {ox} ({} K)   O/F = {}   pc = {:.6} bar",
+        fmt_num(t_fuel),
+        fmt_num(t_ox),
+        fmt_num(of),
         r.pc_pa() / 1e5
     );
     let _ = writeln!(s);

@@ -58,7 +58,7 @@ pub use system::{
 };
 pub use transport::{Transport, ViscosityFit};
 
-/// Universal gas constant (J/(mol K)), MODEL.md §0 (CODATA 2018).
+/// Universal gas constant (J/(mol K)), docs/model.md §0 (CODATA 2018).
 pub const R_J_MOL_K: f64 = 8.314_462_618;
 /// Standard gravity (m/s²).
 pub const G0_M_S2: f64 = 9.806_65;

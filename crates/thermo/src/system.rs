@@ -26,7 +26,7 @@ pub enum Products {
     Named(Vec<String>),
 }
 
-/// The paper's product set (MODEL.md §1).
+/// The paper's product set (docs/model.md §1).
 pub const PAPER_PRODUCTS: [&str; 11] = [
     "CH4",
     "O2",
