@@ -542,17 +542,24 @@ impl RocketSystem {
                 }
             }
         }
+        // Stations by index (0 chamber, 1 throat, 2.. exits); names made only for an error.
+        let n_st = 2 + r.exits.len();
+        let station = |i: usize| match i {
+            0 => &r.chamber,
+            1 => &r.throat,
+            k => &r.exits[k - 2],
+        };
+        let name = |i: usize| match i {
+            0 => "chamber".to_string(),
+            1 => "throat".to_string(),
+            k => format!("exit {}", k - 1),
+        };
         let t_min = self.t_data_k.0;
-        let stations = std::iter::once(("throat".to_string(), &r.throat)).chain(
-            r.exits
-                .iter()
-                .enumerate()
-                .map(|(k, s)| (format!("exit {}", k + 1), s)),
-        );
-        for (name, st) in stations {
+        for i in 1..n_st {
+            let st = station(i);
             if st.t_k < t_min - crate::species::T_RANGE_TOL_K {
                 return Err(ThermoError::BelowDataRange {
-                    station: name,
+                    station: name(i),
                     t_k: st.t_k,
                     t_min_k: t_min,
                 });
@@ -573,40 +580,51 @@ impl RocketSystem {
         if !r.cstar_m_s.is_finite() {
             return Err(nf("cstar_m_s".into(), r.cstar_m_s));
         }
-        let all = std::iter::once(("chamber".to_string(), &r.chamber))
-            .chain(std::iter::once(("throat".to_string(), &r.throat)))
-            .chain(
-                r.exits
-                    .iter()
-                    .enumerate()
-                    .map(|(k, s)| (format!("exit {}", k + 1), s)),
-            );
-        for (name, st) in all {
+        for i in 0..n_st {
+            let st = station(i);
             let fields = [
-                ("t_k", st.t_k),
-                ("p_pa", st.p_pa),
-                ("density_kg_m3", st.density_kg_m3),
-                ("h_j_kg", st.h_j_kg),
-                ("s_j_kg_k", st.s_j_kg_k),
-                ("molar_mass_kg_mol", st.molar_mass_kg_mol),
-                ("gamma_s", st.gamma_s),
-                ("sound_speed_m_s", st.sound_speed_m_s),
-                ("velocity_m_s", st.velocity_m_s),
-                ("mach", st.mach),
-                ("cp_j_kg_k", st.cp_j_kg_k),
-                ("viscosity_pa_s", st.viscosity_pa_s.unwrap_or(0.0)),
+                st.t_k,
+                st.p_pa,
+                st.density_kg_m3,
+                st.h_j_kg,
+                st.s_j_kg_k,
+                st.molar_mass_kg_mol,
+                st.gamma_s,
+                st.sound_speed_m_s,
+                st.velocity_m_s,
+                st.mach,
+                st.cp_j_kg_k,
+                st.viscosity_pa_s.unwrap_or(0.0),
+                // The chamber's area ratio is infinite by definition (infinite-area combustor).
+                if i == 0 { 1.0 } else { st.area_ratio },
             ];
-            for (f, v) in fields {
+            let sum: f64 = fields.iter().sum::<f64>() + st.mole_fractions.iter().sum::<f64>();
+            if sum.is_finite() {
+                continue;
+            }
+            // Something is inf or NaN (or the sum overflowed): find and name it.
+            const NAMES: [&str; 13] = [
+                "t_k",
+                "p_pa",
+                "density_kg_m3",
+                "h_j_kg",
+                "s_j_kg_k",
+                "molar_mass_kg_mol",
+                "gamma_s",
+                "sound_speed_m_s",
+                "velocity_m_s",
+                "mach",
+                "cp_j_kg_k",
+                "viscosity_pa_s",
+                "area_ratio",
+            ];
+            for (f, v) in NAMES.iter().zip(fields) {
                 if !v.is_finite() {
-                    return Err(nf(format!("{name} {f}"), v));
+                    return Err(nf(format!("{} {f}", name(i)), v));
                 }
             }
-            // The chamber's area ratio is infinite by definition (infinite-area combustor).
-            if name != "chamber" && !st.area_ratio.is_finite() {
-                return Err(nf(format!("{name} area_ratio"), st.area_ratio));
-            }
             if let Some(x) = st.mole_fractions.iter().find(|x| !x.is_finite()) {
-                return Err(nf(format!("{name} mole fraction"), *x));
+                return Err(nf(format!("{} mole fraction", name(i)), *x));
             }
         }
         for k in 0..r.exits.len() {
