@@ -485,3 +485,61 @@ fn reference_row(fuel: &str, of: f64, pc_bar: f64, eps: f64) -> (f64, f64, f64) 
         .unwrap();
     (f(r, "Tc"), f(r, "cstar"), f(r, "ivac"))
 }
+
+#[test]
+fn rocket_batch_bad_header_keeps_old_output_and_bad_bytes_are_row_errors() {
+    let input = tmp("dup.csv");
+    let output = tmp("dup_out.csv");
+    std::fs::write(&output, "previous results\n").unwrap();
+    std::fs::write(
+        &input,
+        "fuel,fuel_temperature_K,oxidizer,oxidizer_temperature_K,products,of,chamber_pressure_Pa,area_ratio,frozen,isp_vacuum_m_s\n",
+    )
+    .unwrap();
+    let o = bin()
+        .args(["rocket", "--batch"])
+        .arg(&input)
+        .arg("--out")
+        .arg(&output)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && err.contains("'isp_vacuum_m_s' has the name of a result column"),
+        "{err}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(&output).unwrap(),
+        "previous results\n"
+    );
+
+    let mut bytes = b"fuel,fuel_temperature_K,oxidizer,oxidizer_temperature_K,products,of,chamber_pressure_Pa,area_ratio,frozen\n".to_vec();
+    bytes.extend_from_slice(b"\"C8H16,1-octene\",298.15,O2,298.15,paper,2,3e6,5,1\n");
+    bytes.extend_from_slice(b"\"C8H16,1-octene\",298.15,O\xc3\x28,298.15,paper,2,3e6,5,1\n");
+    bytes.extend_from_slice(b"\"C8H16,1-octene\",298.15,O2,298.15,paper,1e-15,3e6,5,0\n");
+    bytes.extend_from_slice(b"\"C8H16,1-octene\",298.15,O2,298.15,paper,2.2,3e6,5,1\n");
+    std::fs::write(&input, bytes).unwrap();
+    let o = bin()
+        .args(["rocket", "--batch"])
+        .arg(&input)
+        .arg("--out")
+        .arg(&output)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && err.contains("2 of 4 cases failed"),
+        "{err}"
+    );
+    let (h, rows) = read_csv(&output);
+    let e = h.iter().position(|c| c == "error").unwrap();
+    let isp = h.iter().position(|c| c == "isp_vacuum_m_s").unwrap();
+    assert!(
+        rows[1][e].contains("line 3: field 3 is not valid UTF-8"),
+        "{}",
+        rows[1][e]
+    );
+    assert!(rows[2][e].starts_with("of = 1e-15"), "{}", rows[2][e]);
+    assert!(rows[2][isp].is_empty());
+    assert!(rows[0][e].is_empty() && rows[3][e].is_empty());
+}
