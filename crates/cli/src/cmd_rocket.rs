@@ -341,8 +341,8 @@ pub fn run(args: Args) -> CliResult<()> {
     for k in 0..r.exits.len() {
         r.checked_isp_m_s(k, pa).map_err(flagged)?;
     }
-    let fuel_label = fuel.name.clone();
-    let ox_label = ox.name.clone();
+    let fuel_label = label(&fuel);
+    let ox_label = label(&ox);
     if args.json {
         println!(
             "{}",
@@ -355,6 +355,22 @@ pub fn run(args: Args) -> CliResult<()> {
         );
     }
     Ok(())
+}
+
+/// A reactant as the report names it: its name, and its formula and assigned enthalpy if given.
+fn label(r: &Reactant) -> String {
+    let mut s = r.name.clone();
+    if let Some(f) = &r.formula {
+        let f: Vec<String> = f
+            .iter()
+            .map(|(e, a)| format!("{e} {}", fmt_num(*a)))
+            .collect();
+        s += &format!(" [{}]", f.join(" "));
+    }
+    if let Some(h) = r.enthalpy_j_mol {
+        s += &format!(" at h = {} kJ/mol", fmt_num(h / 1e3));
+    }
+    s
 }
 
 fn exits_empty(args: &Args) -> bool {
