@@ -428,7 +428,8 @@ pub fn result_fields(r: &RocketSolution) -> Result<Vec<String>, ThermoError> {
 struct Row {
     line: u64,
     cells: Vec<String>,
-    case: Result<Case, String>,
+    /// The case and the key of its system.
+    case: Result<(Case, String), String>,
 }
 
 /// Turn a raw record into a row: invalid UTF-8, a field running over a line break (an
@@ -477,7 +478,12 @@ fn read_row(cols: &Columns, rec: &csv::ByteRecord) -> Row {
     }
     let case = match problem {
         Some(p) => Err(p),
-        None => parse_row(cols, &texts).map_err(|e| e.to_string()),
+        None => parse_row(cols, &texts)
+            .map(|c| {
+                let k = c.system_key();
+                (c, k)
+            })
+            .map_err(|e| e.to_string()),
     };
     Row { line, cells, case }
 }
@@ -494,20 +500,19 @@ fn solve_chunk(
             block
                 .iter()
                 .map(|row| {
-                    let case = row.case.as_ref().map_err(Clone::clone)?;
-                    let key = case.system_key();
-                    let sys = match systems.get(&key) {
+                    let (case, key) = row.case.as_ref().map_err(Clone::clone)?;
+                    let sys = match systems.get(key) {
                         Some(Ok(s)) => s,
                         Some(Err(e)) => return Err(e.clone()),
                         None => return Err("internal: no system for this row".into()),
                     };
                     let warm = prev
                         .as_ref()
-                        .filter(|(k, f, _)| *k == key && *f == case.frozen)
+                        .filter(|(k, f, _)| k == key && *f == case.frozen)
                         .map(|(_, _, r)| r);
                     let sol = solve_case(sys, case, warm).map_err(|e| e.to_string())?;
                     let cells = result_fields(&sol).map_err(|e| e.to_string())?;
-                    prev = Some((key, case.frozen, sol));
+                    prev = Some((key.clone(), case.frozen, sol));
                     Ok(cells)
                 })
                 .collect::<Vec<_>>()
@@ -594,10 +599,10 @@ pub fn run<R: Read, W: Write>(
             systems.clear();
         }
         let mut new: Vec<(String, &Case)> = Vec::new();
-        for c in rows.iter().filter_map(|r| r.case.as_ref().ok()) {
-            let k = c.system_key();
-            if !systems.contains_key(&k) && !new.iter().any(|(x, _)| *x == k) {
-                new.push((k, c));
+        let mut seen: std::collections::HashSet<&str> = std::collections::HashSet::new();
+        for (c, k) in rows.iter().filter_map(|r| r.case.as_ref().ok()) {
+            if !systems.contains_key(k) && seen.insert(k.as_str()) {
+                new.push((k.clone(), c));
             }
         }
         let built: Vec<(String, Result<Arc<RocketSystem>, String>)> = new
@@ -613,8 +618,8 @@ pub fn run<R: Read, W: Write>(
             .collect();
         systems.extend(built);
         let results = solve_chunk(&rows, &systems);
-        for (row, res) in rows.iter().zip(results) {
-            let mut fields = row.cells.clone();
+        for (row, res) in rows.drain(..).zip(results) {
+            let mut fields = row.cells;
             match res {
                 Ok(cells) => {
                     fields.extend(cells);
