@@ -12,6 +12,7 @@
 use crate::cases::{fly_appendix_a, PAPER_APOGEE_LAW_B_M};
 use crate::control::ControlLaw;
 use crate::error::{FlightError, FlightResult};
+use hyflight_numerics::{illinois, RootError, Tolerance};
 
 /// A root and how it was found.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -23,7 +24,8 @@ pub struct Root {
     pub history: Vec<(f64, f64)>,
 }
 
-/// Root of `f` in [lo, hi] (f(lo), f(hi) of opposite signs).
+/// Root of `f` in [lo, hi] (f(lo), f(hi) of opposite signs), by
+/// [`hyflight_numerics::illinois`]; every evaluation is kept in [`Root::history`].
 pub fn solve_bracketed(
     mut f: impl FnMut(f64) -> FlightResult<f64>,
     lo: f64,
@@ -32,67 +34,43 @@ pub fn solve_bracketed(
     f_tol: f64,
     max_iter: usize,
 ) -> FlightResult<Root> {
-    let (mut a, mut b) = (lo, hi);
-    let (mut fa, mut fb) = (f(a)?, f(b)?);
-    let mut history = vec![(a, fa), (b, fb)];
-    if fa == 0.0 {
-        return Ok(Root {
-            x: a,
-            residual: 0.0,
-            iterations: 0,
+    let mut history = Vec::new();
+    let root = illinois(
+        |x| {
+            let y = f(x)?;
+            history.push((x, y));
+            Ok(y)
+        },
+        lo,
+        hi,
+        Tolerance::new(x_tol, f_tol, max_iter),
+    );
+    match root {
+        Ok(r) => Ok(Root {
+            x: r.x,
+            residual: r.fx,
+            iterations: r.iterations,
             history,
-        });
-    }
-    if fb == 0.0 {
-        return Ok(Root {
-            x: b,
-            residual: 0.0,
-            iterations: 0,
-            history,
-        });
-    }
-    if fa.signum() == fb.signum() {
-        return Err(FlightError::Calibration {
+        }),
+        Err(RootError::Eval(e)) => Err(e),
+        Err(RootError::NotBracketed { a, fa, b, fb }) => Err(FlightError::Calibration {
             what: "bracket",
             message: format!("f({a}) = {fa} and f({b}) = {fb} have the same sign"),
-        });
-    }
-    let mut side = 0;
-    for it in 1..=max_iter {
-        let mut c = b - fb * (b - a) / (fb - fa);
-        let (l, h) = if a < b { (a, b) } else { (b, a) };
-        if !(c > l && c < h) {
-            c = 0.5 * (a + b);
-        }
-        let fc = f(c)?;
-        history.push((c, fc));
-        if fc.abs() <= f_tol || (b - a).abs() <= x_tol {
-            return Ok(Root {
-                x: c,
-                residual: fc,
-                iterations: it,
-                history,
-            });
-        }
-        if fc.signum() == fb.signum() {
-            b = c;
-            fb = fc;
-            if side == -1 {
-                fa *= 0.5;
-            }
-            side = -1;
-        } else {
-            a = b;
-            fa = fb;
-            b = c;
-            fb = fc;
-            side = 1;
+        }),
+        Err(RootError::NotConverged { iterations, x, fx }) => Err(FlightError::Calibration {
+            what: "root",
+            message: format!(
+                "no convergence in {iterations} iterations (bracket [{lo}, {hi}], last x {x}, \
+                 residual {fx})"
+            ),
+        }),
+        Err(e @ (RootError::NonFinite { .. } | RootError::InvalidOptions { .. })) => {
+            Err(FlightError::Calibration {
+                what: "root",
+                message: format!("{e} (bracket [{lo}, {hi}])"),
+            })
         }
     }
-    Err(FlightError::Calibration {
-        what: "root",
-        message: format!("no convergence in {max_iter} iterations (bracket [{a}, {b}])"),
-    })
 }
 
 /// Fit k_CD so that the Appendix A law-(b) apogee equals `target_m` (the paper: 339.7 km), with
@@ -125,6 +103,28 @@ mod tests {
 
     #[test]
     fn same_sign_bracket_is_an_error() {
-        assert!(solve_bracketed(|x| Ok(x * x + 1.0), -1.0, 1.0, 1e-9, 1e-9, 10).is_err());
+        let e = solve_bracketed(|x| Ok(x * x + 1.0), -1.0, 1.0, 1e-9, 1e-9, 10).unwrap_err();
+        assert!(e.to_string().contains("have the same sign"), "{e}");
+    }
+
+    #[test]
+    fn history_holds_every_evaluation() {
+        let mut calls = 0;
+        let r = solve_bracketed(
+            |x| {
+                calls += 1;
+                Ok(x.exp() - 2.0)
+            },
+            0.0,
+            2.0,
+            1e-14,
+            1e-13,
+            100,
+        )
+        .unwrap();
+        assert!((r.x - 2f64.ln()).abs() < 1e-12, "{r:?}");
+        assert_eq!(r.history.len(), calls);
+        assert_eq!(r.history.len(), r.iterations + 2);
+        assert_eq!(r.history.last().unwrap().0, r.x);
     }
 }

@@ -2,7 +2,7 @@
 //! throttle law, for an O/F-controlled (A-SOFT) or constant-swirl (SOFT) rocket, and the flight's
 //! metrics (MODEL.md §12) in SI units.
 //!
-//! The constant swirl number of an uncontrolled rocket is found by a bracketing root-finder on the
+//! The constant swirl number of an uncontrolled rocket is found by a safeguarded secant on the
 //! propellant residual at burn-out: r(Sg) = (oxidizer left)/(oxidizer load) − (fuel left)/(fuel
 //! load). A low Sg leaves fuel (r < 0), a high Sg leaves oxidizer (r > 0); the root spends both
 //! together (§V.A). Each evaluation is a whole flight, because the throttle history (and so the
@@ -12,7 +12,6 @@
 //! The paper §IV–VI (Fig. 8, Eq. 23–35); MODEL.md §7–13.
 
 use crate::atmosphere::{StandardAtmosphere, G0_M_S2};
-use crate::calibrate::solve_bracketed;
 use crate::drag::{CdTable, DragModel};
 use crate::error::{FlightError, FlightResult};
 use crate::flight::{fly, FlightConfig, FlightOutcome, Vehicle};
@@ -20,6 +19,7 @@ use crate::hybrid::{motor_from_sizing, HybridEngine, MotorModels, MotorSample};
 use crate::record::SampleKind;
 use crate::sizing::{size, SizedVehicle, SizingInputs};
 use hyflight_motor::{OfTarget, SwirlMode};
+use hyflight_numerics::{secant, RootError, SecantOptions, Tolerance};
 use hyflight_thermo::RocketSystem;
 
 /// O/F-controlled (A-SOFT) or constant swirl (SOFT).
@@ -229,82 +229,73 @@ pub fn fly_hybrid(case: &HybridCase, system: &RocketSystem) -> FlightResult<Hybr
     })
 }
 
-/// The constant Sg at which oxidizer and fuel run out together: secant iteration on the residual
-/// r(Sg) (smooth and increasing), from `search.sg_guess`, falling back to a bracketing
-/// regula falsi on [sg_lo, sg_hi] if the secant leaves the bracket or stalls. `eval` flies a
-/// flight at Sg and returns r(Sg) with the flight; the flight of the accepted Sg is returned,
-/// with the number of flights flown.
+/// The constant Sg at which oxidizer and fuel run out together: safeguarded secant on the
+/// residual r(Sg) (smooth and increasing) from `search.sg_guess`, first step from
+/// `search.slope_guess` (at least 0.05 and at most 2 in Sg), steps kept inside [sg_lo, sg_hi]
+/// and the bracket the flights so far have established, bisection otherwise
+/// ([`hyflight_numerics::secant`]). `eval` flies a flight at Sg and returns r(Sg) with the
+/// flight; the flight of the accepted Sg (the last one flown) is returned, with the number of
+/// flights flown.
 fn search_constant_swirl<T>(
     search: &SwirlSearch,
     mut eval: impl FnMut(f64) -> FlightResult<(f64, T)>,
 ) -> FlightResult<(f64, T, usize)> {
     let s = *search;
-    let no_root = |detail: String| FlightError::InfeasibleDesign {
-        what: "constant-swirl search, upper end of the Sg bracket",
-        value: s.sg_hi,
-        bound: format!(
-            "no Sg in [{}, {}] spends oxidizer and fuel together ({detail})",
-            s.sg_lo, s.sg_hi
-        ),
-    };
-    let mut flights = 0;
-    let mut x0 = s.sg_guess.clamp(s.sg_lo, s.sg_hi);
-    let (mut r0, first) = eval(x0)?;
-    flights += 1;
-    if r0.abs() <= s.residual_tol {
-        return Ok((x0, first, flights));
-    }
-    drop(first);
-    // First step from the expected slope, at least 0.05 in Sg and at most 2.
-    let step = if s.slope_guess > 0.0 {
-        (-r0 / s.slope_guess).clamp(-2.0, 2.0)
+    // Only a starting step; without a usable guess, the slope the paper's rockets measure.
+    let slope_guess = if s.slope_guess.is_finite() && s.slope_guess > 0.0 {
+        s.slope_guess
     } else {
-        -r0.signum() * 0.5
+        SwirlSearch::default().slope_guess
     };
-    let step = if step.abs() < 0.05 {
-        0.05f64.copysign(step)
-    } else {
-        step
+    let opts = SecantOptions {
+        max_step: 2.0,
+        min_first_step: 0.05,
+        bisect_after: 10,
+        ..SecantOptions::new(
+            Tolerance::new(1e-9, s.residual_tol, s.max_iterations),
+            slope_guess,
+            1e-4,
+            10.0,
+        )
     };
-    let mut x1 = (x0 + step).clamp(s.sg_lo, s.sg_hi);
-    for _ in 0..8 {
-        let (r1, flown) = eval(x1)?;
-        flights += 1;
-        if r1.abs() <= s.residual_tol {
-            return Ok((x1, flown, flights));
-        }
-        drop(flown);
-        let slope = (r1 - r0) / (x1 - x0);
-        if !(slope.is_finite() && slope > 0.0) {
-            break;
-        }
-        let x2 = x1 - r1 / slope;
-        if !(x2 >= s.sg_lo && x2 <= s.sg_hi) {
-            break;
-        }
-        (x0, r0, x1) = (x1, r1, x2);
-    }
-    // Robust fallback over the whole bracket.
     let mut last: Option<(f64, T)> = None;
-    let root = solve_bracketed(
+    let root = secant(
         |sg| {
+            // Keep one flight in memory at a time.
+            last = None;
             let (r, flown) = eval(sg)?;
-            flights += 1;
             last = Some((sg, flown));
             Ok(r)
         },
+        s.sg_guess,
         s.sg_lo,
         s.sg_hi,
-        1e-9,
-        s.residual_tol,
-        s.max_iterations,
+        &opts,
     )
-    .map_err(|e| no_root(e.to_string()))?;
+    .map_err(|e| match e {
+        RootError::Eval(e) => e,
+        RootError::NotBracketed { a, fa, b, fb } => FlightError::InfeasibleDesign {
+            what: "constant-swirl search, end of the Sg bracket",
+            value: b,
+            bound: format!(
+                "no Sg in [{}, {}] spends oxidizer and fuel together (residual {fa} at Sg {a}, \
+                 {fb} at Sg {b})",
+                s.sg_lo, s.sg_hi
+            ),
+        },
+        other => FlightError::Calibration {
+            what: "constant swirl number",
+            message: format!(
+                "{other} (Sg bracket [{}, {}], residual tolerance {})",
+                s.sg_lo, s.sg_hi, s.residual_tol
+            ),
+        },
+    })?;
     match last {
-        Some((sg, flown)) if sg == root.x => Ok((sg, flown, flights)),
+        Some((sg, flown)) if sg == root.x => Ok((sg, flown, root.evaluations)),
         _ => {
             let (_, flown) = eval(root.x)?;
-            Ok((root.x, flown, flights + 1))
+            Ok((root.x, flown, root.evaluations + 1))
         }
     }
 }

@@ -20,7 +20,8 @@
 
 use crate::cstar::CstarEfficiency;
 use crate::erosion::{Oxidizer, ThroatEdge, R_U};
-use crate::error::{positive, MotorError, MotorResult};
+use crate::error::{from_root_error, positive, MotorError, MotorResult};
+use hyflight_numerics::{secant, SecantOptions, Tolerance};
 use hyflight_thermo::{Equilibrium, Exit, Flow, RocketSolution, RocketSystem};
 
 /// Relative tolerance of the chamber balance on p_c.
@@ -121,25 +122,29 @@ pub fn solve(
         )
     };
 
-    // One evaluation: rocket at p_c, then r = ln p_c − ln(η c*_i ṁ/A_t).
-    let eval = |ln_pc: f64,
-                warm_rocket: Option<&RocketSolution>|
-     -> MotorResult<(f64, RocketSolution, f64, f64)> {
+    // One evaluation: rocket at p_c (warm-started from the previous iterate, the first from
+    // the previous step's solution), then r = ln p_c − ln(η c*_i ṁ/A_t). `last` keeps the
+    // solution of the last iterate, which is the root's when the secant returns.
+    let mut last: Option<(RocketSolution, f64, f64)> = None;
+    let warm_rocket = warm.map(|w| &w.rocket);
+    let residual = |ln_pc: f64| -> MotorResult<f64> {
         let pc = ln_pc.exp();
+        let start = last.as_ref().map(|l| &l.0).or(warm_rocket);
         let sol = system
-            .rocket(of, pc, &exits, Flow::Frozen, warm_rocket)
+            .rocket(of, pc, &exits, Flow::Frozen, start)
             .map_err(|source| MotorError::Thermo {
                 context: format!("{} (p_c {pc:.6e} Pa)", context()),
                 source,
             })?;
         let (eta_v, l_bar) = eta_value(&eta, &sol);
         let r = ln_pc - (eta_v * sol.cstar_m_s * mdot / input.a_throat_m2).ln();
-        Ok((r, sol, eta_v, l_bar))
+        last = Some((sol, eta_v, l_bar));
+        Ok(r)
     };
 
     // Start from the pressure the previous solution's η_c* c*_i gives for this flow and throat:
     // only the change of η_c* c*_i between the two states is left to iterate on.
-    let mut x0 = match warm {
+    let x0 = match warm {
         Some(w) if w.pc_pa.is_finite() && w.pc_pa > 0.0 => {
             (w.eta_cstar * w.cstar_ideal_m_s * mdot / input.a_throat_m2).ln()
         }
@@ -151,41 +156,39 @@ pub fn solve(
             (eta_guess * 1600.0 * mdot / input.a_throat_m2).ln()
         }
     };
-    let (mut r0, mut sol0, mut eta0, mut lbar0) = eval(x0, warm.map(|w| &w.rocket))?;
-    let mut iterations = 1;
-    // First step with the previous solution's slope dr/d ln p_c (1 − d ln(η c*)/d ln p_c),
-    // or 1 (c* depends weakly on p_c).
-    let mut slope = warm.map_or(1.0, |w| w.slope);
-    let mut x1 = x0 - r0 / slope;
-    while r0.abs() > PC_REL_TOL {
-        let (r1, sol1, eta1, lbar1) = eval(x1, Some(&sol0))?;
-        iterations += 1;
-        let s = (r1 - r0) / (x1 - x0);
-        // Keep the secant slope only where it is trustworthy (not from round-off-level steps).
-        if s.is_finite() && (0.3..=3.0).contains(&s) && (x1 - x0).abs() > 1e-7 {
-            slope = s;
-        } else if !(0.3..=3.0).contains(&slope) {
-            slope = 1.0;
-        }
-        x0 = x1;
-        r0 = r1;
-        sol0 = sol1;
-        eta0 = eta1;
-        lbar0 = lbar1;
-        x1 = x0 - r0 / slope;
-        if iterations >= MAX_ITER && r0.abs() > PC_REL_TOL {
-            return Err(MotorError::NotConverged {
-                what: "chamber pressure balance",
-                iterations,
-                residual: r0,
-                tolerance: PC_REL_TOL,
-                context: context(),
-            });
-        }
-    }
-    let pc = x0.exp();
+    // dr/d ln p_c = 1 − d ln(η c*)/d ln p_c: first step with the previous solution's slope,
+    // or 1 (c* depends weakly on p_c); secant slopes outside [0.3, 3] or from round-off-level
+    // steps are not trusted. The residual rises with p_c, so the secant keeps its steps inside
+    // the bracket its iterates establish.
+    let opts = SecantOptions {
+        min_secant_step: 1e-7,
+        ..SecantOptions::new(
+            Tolerance::new(1e-12, PC_REL_TOL, MAX_ITER),
+            warm.map_or(1.0, |w| w.slope),
+            0.3,
+            3.0,
+        )
+    };
+    let root = secant(residual, x0, f64::NEG_INFINITY, f64::INFINITY, &opts)
+        .map_err(|e| from_root_error(e, "chamber pressure balance", PC_REL_TOL, context()))?;
+    let Some((sol, eta_v, l_bar)) = last else {
+        return Err(MotorError::NoSolution {
+            what: "chamber pressure balance",
+            context: format!("no iterate was evaluated; {}", context()),
+        });
+    };
+    let pc = root.x.exp();
     finish(
-        pc, of, mdot, eps, input, eta0, lbar0, iterations, slope, sol0,
+        pc,
+        of,
+        mdot,
+        eps,
+        input,
+        eta_v,
+        l_bar,
+        root.evaluations,
+        root.slope.unwrap_or(1.0),
+        sol,
     )
 }
 

@@ -34,7 +34,8 @@
 //! the CO produced.
 
 use crate::error::{non_negative, positive, MotorError, MotorResult};
-use crate::solve::{brent, RootError};
+use hyflight_numerics::{brent_from, RootError, Tolerance};
+use std::convert::Infallible;
 
 /// Universal gas constant R_u (J/(mol K)).
 pub const R_U: f64 = 8.314_462_618;
@@ -534,23 +535,32 @@ pub fn surface_balance(
     let g1 = g(hi);
     // x_w to 1e-12 relative of the bracket: the flux k x_w^n is then good to ~1e-12
     // (the root is within a factor of a few of `hi` in every regime).
-    let root = brent(g, 0.0, hi, g0, g1, 1e-12 * hi, 200).map_err(|e| {
-        let (what, residual) = match e {
-            RootError::NotBracketed { fa, fb } => ("not bracketed", fa.abs().min(fb.abs())),
-            RootError::NonFinite { x } => ("non-finite balance", x),
-            RootError::MaxIterations { fx, .. } => ("iteration limit", fx.abs()),
-        };
-        MotorError::NotConverged {
-            what: "throat surface balance",
-            iterations: 200,
-            residual,
-            tolerance: 1e-12,
-            context: format!(
+    const MAX_ITER: usize = 200;
+    let tol = Tolerance::new(1e-12 * hi, 0.0, MAX_ITER);
+    let root =
+        brent_from(|x| Ok::<_, Infallible>(g(x)), (0.0, g0), (hi, g1), tol).map_err(|e| {
+            let (what, iterations, residual) = match e {
+                RootError::NotBracketed { fa, fb, .. } => {
+                    ("not bracketed", 0, fa.abs().min(fb.abs()))
+                }
+                RootError::NonFinite { x } => ("non-finite balance", 0, x),
+                RootError::NotConverged { iterations, fx, .. } => {
+                    ("iteration limit", iterations, fx.abs())
+                }
+                RootError::InvalidOptions { value, .. } => ("invalid options", 0, value),
+                RootError::Eval(never) => match never {},
+            };
+            MotorError::NotConverged {
+                what: "throat surface balance",
+                iterations,
+                residual,
+                tolerance: 1e-12,
+                context: format!(
                 "{what} for {species:?}: x_edge {x_edge:.4e}, p {p_atm:.4} atm, T_w {t_wall_k} K, \
                  transfer {beta_mol_m2_s:.4e} mol/(m² s)"
             ),
-        }
-    })?;
+            }
+        })?;
     let xw = root.x.clamp(0.0, x_edge);
     // Report the kinetic flux at the converged wall fraction (equal to the supply there).
     Ok((xw, rate.at(xw)))

@@ -1,5 +1,6 @@
 //! Errors of the motor crate, with the physical context of the failure.
 
+use hyflight_numerics::RootError;
 use hyflight_thermo::ThermoError;
 
 /// Everything that can go wrong in `hyflight-motor`.
@@ -68,5 +69,36 @@ pub(crate) fn non_negative(field: &'static str, value: f64) -> MotorResult<f64> 
             value,
             bound: "must be finite and >= 0".into(),
         })
+    }
+}
+
+/// A failed root search of the motor (`what`, to residual `tolerance`) as a [`MotorError`]: the
+/// model's own error passes through, the others become `NotConverged` / `NoSolution` with
+/// `context`.
+pub(crate) fn from_root_error(
+    e: RootError<MotorError>,
+    what: &'static str,
+    tolerance: f64,
+    context: String,
+) -> MotorError {
+    match e {
+        RootError::Eval(e) => e,
+        RootError::NotConverged { iterations, fx, x } => MotorError::NotConverged {
+            what,
+            iterations,
+            residual: fx,
+            tolerance,
+            context: format!("{context}; last iterate {x}"),
+        },
+        RootError::NonFinite { x } => MotorError::NoSolution {
+            what,
+            context: format!("non-finite residual at iterate {x}; {context}"),
+        },
+        other @ (RootError::NotBracketed { .. } | RootError::InvalidOptions { .. }) => {
+            MotorError::NoSolution {
+                what,
+                context: format!("{other}; {context}"),
+            }
+        }
     }
 }

@@ -35,7 +35,6 @@
 //! ```
 
 mod error;
-mod solve;
 
 pub mod chamber;
 pub mod cstar;

@@ -15,10 +15,11 @@
 use crate::chamber::{self, ChamberInput, ChamberSolution, EtaCstar, OxidizerIndices};
 use crate::cstar::{l_star_m, CstarEfficiency};
 use crate::erosion::{Erosion, ErosionModel};
-use crate::error::{non_negative, positive, MotorError, MotorResult};
+use crate::error::{from_root_error, non_negative, positive, MotorError, MotorResult};
 use crate::of_control::{split_oxidizer, split_total, FlowSplit, OfTarget, SwirlLimit, SwirlMode};
 use crate::regression::{Grain, RegressionLaw};
 use crate::separation::separation_margin;
+use hyflight_numerics::{secant, SecantOptions, Tolerance};
 use hyflight_thermo::{Equilibrium, RocketSystem, Transport};
 use std::f64::consts::PI;
 use std::sync::{Arc, Mutex, MutexGuard};
@@ -606,7 +607,7 @@ impl Motor {
 
     /// ṁ_min: the total flow at which the nozzle is on the Kalt–Badal separation limit at
     /// ambient pressure `p_amb_pa` (Eq. 33), in the current state and swirl mode. 0 in vacuum.
-    /// Found by a secant iteration on ln ṁ (the margin is close to 1.2 ln ṁ + const),
+    /// Found by a safeguarded secant iteration on ln ṁ (the margin is close to 1.2 ln ṁ + const),
     /// warm-started from the previous ṁ_min; erosion is not evaluated.
     /// The result may exceed [`Motor::mdot_max`] (the nozzle then separates even at full flow);
     /// the throttle law decides what to do with it.
@@ -621,9 +622,15 @@ impl Motor {
             erosion: false,
         };
         let mut cache = self.cache();
+        let m0 = match cache.mdot_min {
+            Some(m) if m.is_finite() && m > 0.0 => m,
+            _ => 0.3 * self.mdot_max()?,
+        };
+        // Start from the last call's slope (≈ 1.2: p_e ∝ p_c ∝ ṁ, margin = ln p_e + 0.2 ln p_c).
+        let slope0 = cache.mdot_min_slope.unwrap_or(1.2);
         let mut warm = cache.min_chamber.take().or_else(|| cache.chamber.clone());
-        let mut margin = |motor: &Motor, ln_m: f64| -> MotorResult<f64> {
-            let (out, _) = motor.evaluate_inner(
+        let margin = |ln_m: f64| -> MotorResult<f64> {
+            let (out, _) = self.evaluate_inner(
                 &s,
                 FlowDemand::Total(ln_m.exp()),
                 p_amb_pa,
@@ -638,90 +645,45 @@ impl Motor {
             warm = Some(out.chamber);
             Ok(m)
         };
-        let m0 = match cache.mdot_min {
-            Some(m) if m.is_finite() && m > 0.0 => m,
-            _ => 0.3 * self.mdot_max()?,
-        };
         // Converged when the margin (≈ 1.2 ln ṁ + const) is below 2e-9, i.e. ṁ to ~2e-9
         // relative — the chamber balance itself is converged to 1e-9 in p_c.
         const TOL: f64 = 2e-9;
         const MAX_ITER: usize = 80;
-        let mut x = m0.ln();
-        let mut f = margin(self, x)?;
-        let not_finite = |f: f64, x: f64| MotorError::NotConverged {
-            what: "separation-limited flow (Eq. 33)",
-            iterations: 0,
-            residual: f,
-            tolerance: TOL,
-            context: format!(
-                "the separation margin is not finite at flow {} kg/s (ambient pressure {p_amb_pa} \
-                 Pa, t = {} s)",
-                x.exp(),
-                s.t_s
-            ),
-        };
-        if !f.is_finite() {
-            return Err(not_finite(f, x));
-        }
-        let mut prev: Option<(f64, f64)> = None;
-        // Start from the last call's slope (≈ 1.2: p_e ∝ p_c ∝ ṁ, margin = ln p_e + 0.2 ln p_c).
-        let mut slope = cache.mdot_min_slope.unwrap_or(1.2);
         // Safeguard: the margin rises with ṁ, so every evaluation narrows a bracket
         // [lo (margin < 0), hi (margin > 0)]; a secant step leaving it is replaced by bisection,
         // and a bracket narrower than X_TOL in ln ṁ is converged (this also ends the iteration
-        // where the margin has a kink or a jump, e.g. where the swirl number reaches 0).
+        // where the margin has a kink or a jump, e.g. where the swirl number reaches 0). Steps
+        // are kept moderate (the chamber iteration warm-starts from the last solution), and
+        // after 12 evaluations the bracket is bisected.
         const X_TOL: f64 = 1e-10;
-        let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
-        let mut it = 1;
-        while f.abs() > TOL {
-            if f < 0.0 {
-                lo = lo.max(x);
-            } else {
-                hi = hi.min(x);
-            }
-            if hi - lo < X_TOL {
-                break;
-            }
-            slope = match prev {
-                Some((xp, fp)) if (x - xp).abs() > 1e-7 => (f - fp) / (x - xp),
-                _ => slope,
-            };
-            if !(slope.is_finite() && (0.2..=5.0).contains(&slope)) {
-                slope = 1.2;
-            }
-            prev = Some((x, f));
-            // Keep steps moderate: the chamber iteration warm-starts from the last solution.
-            let mut next = x - (f / slope).clamp(-2.0, 2.0);
-            if lo.is_finite() && hi.is_finite() && !(next > lo && next < hi) || it > 12 {
-                next = if lo.is_finite() && hi.is_finite() {
-                    0.5 * (lo + hi)
-                } else {
-                    next
-                };
-            }
-            x = next;
-            f = margin(self, x)?;
-            if !f.is_finite() {
-                return Err(not_finite(f, x));
-            }
-            it += 1;
-            if it >= MAX_ITER && f.abs() > TOL {
-                return Err(MotorError::NotConverged {
-                    what: "separation-limited flow (Eq. 33)",
-                    iterations: it,
-                    residual: f,
-                    tolerance: TOL,
-                    context: format!(
-                        "ambient pressure {p_amb_pa} Pa, last flow {} kg/s, t = {} s",
-                        x.exp(),
-                        s.t_s
-                    ),
-                });
-            }
-        }
-        let m = x.exp();
+        let secant_opts = SecantOptions {
+            min_secant_step: 1e-7,
+            max_step: 2.0,
+            bisect_after: 13,
+            ..SecantOptions::new(Tolerance::new(X_TOL, TOL, MAX_ITER), slope0, 0.2, 5.0)
+        };
+        let root = secant(
+            margin,
+            m0.ln(),
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            &secant_opts,
+        )
+        .map_err(|e| {
+            from_root_error(
+                e,
+                "separation-limited flow (Eq. 33)",
+                TOL,
+                format!(
+                    "iterating on ln of the total flow (kg/s) at ambient pressure {p_amb_pa} Pa, \
+                     t = {} s",
+                    s.t_s
+                ),
+            )
+        })?;
+        let m = root.x.exp();
         cache.mdot_min = Some(m);
-        cache.mdot_min_slope = Some(slope);
+        cache.mdot_min_slope = root.slope;
         cache.min_chamber = warm;
         Ok(m)
     }
