@@ -14,7 +14,7 @@
 
 use crate::chamber::{self, ChamberInput, ChamberSolution, EtaCstar, OxidizerIndices};
 use crate::cstar::{l_star_m, CstarEfficiency};
-use crate::erosion::{Erosion, ErosionModel};
+use crate::erosion::{Erosion, ErosionModel, ThroatEdge};
 use crate::error::{from_root_error, non_negative, positive, MotorError, MotorResult};
 use crate::of_control::{split_oxidizer, split_total, FlowSplit, OfTarget, SwirlLimit, SwirlMode};
 use crate::regression::{Grain, RegressionLaw};
@@ -219,17 +219,84 @@ struct Warm<'a> {
     chamber: Option<&'a ChamberSolution>,
     mdot_o: Option<f64>,
     throat: Option<&'a Equilibrium>,
+    edge: Option<&'a EdgeCache>,
+    /// The converged chamber balance for exactly this evaluation's inputs (skips the solve).
+    solved: Option<&'a Arc<ChamberSolution>>,
 }
+
+/// Where the last ṁ_min was found: the state, the ambient pressure and the flow.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct MinKey {
+    state: MotorState,
+    p_amb_pa: f64,
+    mdot_kg_s: f64,
+}
+
+/// The last three ṁ_min of consecutive calls, newest first: (t, ln ṁ_min).
+#[derive(Debug, Clone, Copy, Default)]
+struct MinHistory {
+    points: [(f64, f64); 3],
+    len: usize,
+}
+
+impl MinHistory {
+    fn push(&mut self, t_s: f64, ln_m: f64) {
+        // Not later than the newest (or NaN): a new history.
+        if self.len > 0 && t_s.partial_cmp(&self.points[0].0) != Some(std::cmp::Ordering::Greater) {
+            self.len = 0;
+        }
+        self.points.copy_within(0..2, 1);
+        self.points[0] = (t_s, ln_m);
+        self.len = (self.len + 1).min(3);
+    }
+
+    /// ln ṁ_min at `t_s` by quadratic extrapolation in time, where the last three calls were
+    /// evenly enough spaced (no gap more than 1.5 times another) and `t_s` is next.
+    fn extrapolate(&self, t_s: f64) -> Option<f64> {
+        if self.len < 3 {
+            return None;
+        }
+        let [(t0, x0), (t1, x1), (t2, x2)] = self.points;
+        let gaps = [t_s - t0, t0 - t1, t1 - t2];
+        let lo = gaps.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = gaps.iter().copied().fold(0.0, f64::max);
+        if !(lo > 0.0 && hi <= 1.5 * lo) {
+            return None;
+        }
+        let x = x0 * (t_s - t1) * (t_s - t2) / ((t0 - t1) * (t0 - t2))
+            + x1 * (t_s - t0) * (t_s - t2) / ((t1 - t0) * (t1 - t2))
+            + x2 * (t_s - t0) * (t_s - t1) / ((t2 - t0) * (t2 - t1));
+        // A start, not a result: only where it stays near the last root.
+        (x.is_finite() && (x - x0).abs() < 0.1).then_some(x)
+    }
+}
+
+/// A throat-edge state and the chamber O/F and throat pressure it was computed at.
+#[derive(Debug, Clone, Copy)]
+struct EdgeCache {
+    of: f64,
+    p_throat_pa: f64,
+    edge: ThroatEdge,
+}
+
+/// Default of [`Motor::set_edge_reuse_tolerance`].
+pub const EDGE_REUSE_TOL: f64 = 2e-3;
 
 #[derive(Debug, Clone, Default)]
 struct WarmCache {
     chamber: Option<Arc<ChamberSolution>>,
     throat: Option<Equilibrium>,
+    edge: Option<EdgeCache>,
     mdot_o: Option<f64>,
     mdot_min: Option<f64>,
+    /// The ambient pressure of the last ṁ_min (Pa).
+    mdot_min_p_amb: Option<f64>,
     /// d(margin)/d ln ṁ at the last ṁ_min.
     mdot_min_slope: Option<f64>,
     min_chamber: Option<Arc<ChamberSolution>>,
+    /// Where `min_chamber` is the converged balance (the last ṁ_min's final evaluation).
+    min_key: Option<MinKey>,
+    min_history: MinHistory,
 }
 
 /// A motor: design, thermochemistry, state and warm-start caches.
@@ -243,6 +310,7 @@ pub struct Motor {
     viscous: RocketSystem,
     idx: OxidizerIndices,
     state: MotorState,
+    edge_reuse_tol: f64,
     cache: Mutex<WarmCache>,
 }
 
@@ -254,6 +322,7 @@ impl Clone for Motor {
             viscous: self.viscous.clone(),
             idx: self.idx,
             state: self.state,
+            edge_reuse_tol: self.edge_reuse_tol,
             cache: Mutex::new(self.cache().clone()),
         }
     }
@@ -291,6 +360,7 @@ impl Motor {
             viscous,
             idx,
             state,
+            edge_reuse_tol: EDGE_REUSE_TOL,
             cache: Mutex::new(WarmCache::default()),
         })
     }
@@ -313,6 +383,18 @@ impl Motor {
     pub fn set_swirl(&mut self, swirl: SwirlMode) -> MotorResult<()> {
         swirl.validate()?;
         self.design.swirl = swirl;
+        Ok(())
+    }
+
+    /// How far the chamber may move before the throat-edge equilibrium of the erosion model is
+    /// computed afresh: the edge (temperature, molar mass, film viscosity, oxidizer fractions)
+    /// of the last fresh computation is reused, at the current throat pressure, while both
+    /// |ln(O/F / O/F₀)| and |ln(p_t / p_t,0)| stay within `tol` of the state it was computed at.
+    /// 0 computes it at every evaluation. Default [`EDGE_REUSE_TOL`] (2e-3): the erosion rate
+    /// then differs from the exact one by about 1e-3 relative at most on a reused step; in the
+    /// paper campaign the throat growth moves by at most 3.6e-5 relative (docs/speed.md).
+    pub fn set_edge_reuse_tolerance(&mut self, tol: f64) -> MotorResult<()> {
+        self.edge_reuse_tol = non_negative("throat-edge reuse tolerance", tol)?;
         Ok(())
     }
 
@@ -407,7 +489,20 @@ impl Motor {
         opts: EvalOptions,
     ) -> MotorResult<MotorOutput> {
         let mut cache = self.cache();
-        let (out, throat) = self.evaluate_inner(
+        // The flight loop flies ṁ_min itself where the throttle law says so: the chamber of
+        // that flow, state and ambient pressure was the last ṁ_min's final evaluation.
+        let solved = match cache.min_key {
+            Some(k)
+                if k.state == *s
+                    && k.p_amb_pa == p_amb_pa
+                    && demand == FlowDemand::Total(k.mdot_kg_s)
+                    && opts.eta_cstar_override.is_none() =>
+            {
+                cache.min_chamber.as_ref()
+            }
+            _ => None,
+        };
+        let (out, fresh) = self.evaluate_inner(
             s,
             demand,
             p_amb_pa,
@@ -416,12 +511,15 @@ impl Motor {
                 chamber: cache.chamber.as_deref(),
                 mdot_o: cache.mdot_o,
                 throat: cache.throat.as_ref(),
+                edge: cache.edge.as_ref(),
+                solved,
             },
         )?;
         cache.mdot_o = Some(out.mdot_o_kg_s);
         cache.chamber = Some(Arc::clone(&out.chamber));
-        if throat.is_some() {
-            cache.throat = throat;
+        if let Some((eq, edge)) = fresh {
+            cache.throat = Some(eq);
+            cache.edge = Some(edge);
         }
         Ok(out)
     }
@@ -433,7 +531,7 @@ impl Motor {
         p_amb_pa: f64,
         opts: EvalOptions,
         warm: Warm<'_>,
-    ) -> MotorResult<(MotorOutput, Option<Equilibrium>)> {
+    ) -> MotorResult<(MotorOutput, Option<(Equilibrium, EdgeCache)>)> {
         non_negative("ambient pressure", p_amb_pa)?;
         let split = self.split_guess(s, demand, warm.mdot_o)?;
         let a_t = s.throat_area_m2();
@@ -458,25 +556,54 @@ impl Motor {
             a_exit_m2: self.design.exit_area_m2,
             p_amb_pa,
         };
-        let ch = chamber::solve(&self.system, &input, eta, warm.chamber)
-            .map_err(|e| self.with_state(e, s))?;
-        let (erosion, throat) = if opts.erosion {
-            let (edge, eq) = chamber::throat_edge(
-                &self.system,
-                &self.viscous,
-                &self.idx,
-                &ch,
-                self.design.erosion.recovery_factor,
-                warm.throat,
-            )
-            .map_err(|e| self.with_state(e, s))?;
+        let ch = match warm.solved {
+            Some(c) => Arc::clone(c),
+            None => Arc::new(
+                chamber::solve(&self.system, &input, eta, warm.chamber)
+                    .map_err(|e| self.with_state(e, s))?,
+            ),
+        };
+        let (erosion, fresh) = if opts.erosion {
+            let p_t = ch.rocket.throat.p_pa;
+            let tol = self.edge_reuse_tol;
+            let reuse = warm.edge.filter(|c| {
+                tol > 0.0
+                    && (p_t / c.p_throat_pa).ln().abs() <= tol
+                    && (ch.of / c.of).ln().abs() <= tol
+            });
+            let (edge, fresh) = match reuse {
+                Some(c) => (
+                    ThroatEdge {
+                        p_pa: p_t,
+                        ..c.edge
+                    },
+                    None,
+                ),
+                None => {
+                    let (edge, eq) = chamber::throat_edge(
+                        &self.system,
+                        &self.viscous,
+                        &self.idx,
+                        &ch,
+                        self.design.erosion.recovery_factor,
+                        warm.throat,
+                    )
+                    .map_err(|e| self.with_state(e, s))?;
+                    let key = EdgeCache {
+                        of: ch.of,
+                        p_throat_pa: p_t,
+                        edge,
+                    };
+                    (edge, Some((eq, key)))
+                }
+            };
             let g_t = ch.mdot_kg_s / a_t;
             let er = self
                 .design
                 .erosion
                 .erosion(&edge, 2.0 * s.r_throat_m, g_t)
                 .map_err(|e| self.with_state(e, s))?;
-            (Some(er), Some(eq))
+            (Some(er), fresh)
         } else {
             (None, None)
         };
@@ -498,10 +625,10 @@ impl Motor {
             isp_s: ch.isp_s,
             pe_pa: ch.pe_pa,
             p_amb_pa,
-            chamber: Arc::new(ch),
+            chamber: ch,
             erosion,
         };
-        Ok((out, throat))
+        Ok((out, fresh))
     }
 
     fn with_state(&self, e: MotorError, s: &MotorState) -> MotorError {
@@ -622,12 +749,33 @@ impl Motor {
             erosion: false,
         };
         let mut cache = self.cache();
-        let m0 = match cache.mdot_min {
-            Some(m) if m.is_finite() && m > 0.0 => m,
-            _ => 0.3 * self.mdot_max()?,
-        };
+        // Asked again in the same state at the same ambient pressure (the throttle law may ask
+        // twice in a step): the same answer.
+        if let Some(k) = cache.min_key {
+            if k.state == s && k.p_amb_pa == p_amb_pa {
+                return Ok(k.mdot_kg_s);
+            }
+        }
         // Start from the last call's slope (≈ 1.2: p_e ∝ p_c ∝ ṁ, margin = ln p_e + 0.2 ln p_c).
         let slope0 = cache.mdot_min_slope.unwrap_or(1.2);
+        // Start from the last call's ṁ_min, moved for the change of ambient pressure: at a
+        // given flow p_c and p_e do not depend on p_a, so the margin
+        // ln(p_e/p_a) − ln((2/3)(p_c/p_a)^−0.2) falls by exactly 1.2 Δln p_a; one Newton step
+        // with the last slope takes that out, and only the change of the motor's state is left
+        // for the iteration.
+        // Where ṁ_min was asked for in the last three steps, its quadratic extrapolation in
+        // time is closer still (the state and p_a change smoothly along the flight).
+        let x0 = match (
+            cache.min_history.extrapolate(s.t_s),
+            cache.mdot_min,
+            cache.mdot_min_p_amb,
+        ) {
+            (Some(x), _, _) => x,
+            (None, Some(m), Some(pa)) if m.is_finite() && m > 0.0 && pa > 0.0 => {
+                m.ln() + 1.2 * (p_amb_pa / pa).ln() / slope0.clamp(0.2, 5.0)
+            }
+            _ => (0.3 * self.mdot_max()?).ln(),
+        };
         let mut warm = cache.min_chamber.take().or_else(|| cache.chamber.clone());
         let margin = |ln_m: f64| -> MotorResult<f64> {
             let (out, _) = self.evaluate_inner(
@@ -639,15 +787,18 @@ impl Motor {
                     chamber: warm.as_deref(),
                     mdot_o: None,
                     throat: None,
+                    edge: None,
+                    solved: None,
                 },
             )?;
             let m = separation_margin(out.pc_pa, out.pe_pa, p_amb_pa);
             warm = Some(out.chamber);
             Ok(m)
         };
-        // Converged when the margin (≈ 1.2 ln ṁ + const) is below 2e-9, i.e. ṁ to ~2e-9
-        // relative — the chamber balance itself is converged to 1e-9 in p_c.
-        const TOL: f64 = 2e-9;
+        // Converged when the margin (≈ 1.2 ln ṁ + const) is below 5e-9, i.e. ṁ to ~4e-9
+        // relative: four times the margin's own noise, which is the chamber balance's
+        // convergence of 1e-9 in ln p_c (× 1.2).
+        const TOL: f64 = 5e-9;
         const MAX_ITER: usize = 80;
         // Safeguard: the margin rises with ṁ, so every evaluation narrows a bracket
         // [lo (margin < 0), hi (margin > 0)]; a secant step leaving it is replaced by bisection,
@@ -662,29 +813,30 @@ impl Motor {
             bisect_after: 13,
             ..SecantOptions::new(Tolerance::new(X_TOL, TOL, MAX_ITER), slope0, 0.2, 5.0)
         };
-        let root = secant(
-            margin,
-            m0.ln(),
-            f64::NEG_INFINITY,
-            f64::INFINITY,
-            &secant_opts,
-        )
-        .map_err(|e| {
-            from_root_error(
-                e,
-                "separation-limited flow (Eq. 33)",
-                TOL,
-                format!(
+        let root =
+            secant(margin, x0, f64::NEG_INFINITY, f64::INFINITY, &secant_opts).map_err(|e| {
+                from_root_error(
+                    e,
+                    "separation-limited flow (Eq. 33)",
+                    TOL,
+                    format!(
                     "iterating on ln of the total flow (kg/s) at ambient pressure {p_amb_pa} Pa, \
                      t = {} s",
                     s.t_s
                 ),
-            )
-        })?;
+                )
+            })?;
         let m = root.x.exp();
         cache.mdot_min = Some(m);
+        cache.mdot_min_p_amb = Some(p_amb_pa);
         cache.mdot_min_slope = root.slope;
         cache.min_chamber = warm;
+        cache.min_key = Some(MinKey {
+            state: s,
+            p_amb_pa,
+            mdot_kg_s: m,
+        });
+        cache.min_history.push(s.t_s, root.x);
         Ok(m)
     }
 }

@@ -1,0 +1,80 @@
+//! The warm-start shortcuts of `Motor` against the same motor computed without them:
+//! the throat-edge reuse (`set_edge_reuse_tolerance`) and ṁ_min's own chamber reused when the
+//! flight flies ṁ_min. Reference: the exact evaluation (reuse off, fresh motor), same code.
+
+mod common;
+
+use hyflight_motor::{FlowDemand, Motor};
+
+/// A throttled burn as the flight flies it: flow varying 60–95 % of ṁ_max.
+fn burn(m: &mut Motor, steps: usize) -> Vec<(f64, f64)> {
+    let mut out = Vec::new();
+    for k in 0..steps {
+        let frac = 0.775 + 0.175 * (k as f64 * 0.05).sin();
+        let mdot = frac * m.mdot_max().unwrap();
+        let o = m.evaluate(FlowDemand::Total(mdot), 101_325.0).unwrap();
+        out.push((o.rdot_throat_m_s, o.thrust_n));
+        m.advance(&o, 0.01).unwrap();
+    }
+    out
+}
+
+#[test]
+fn edge_reuse_keeps_the_erosion_rate_within_its_tolerance() {
+    let mut exact = common::s520_like(common::controlled());
+    exact.set_edge_reuse_tolerance(0.0).unwrap();
+    let mut reused = common::s520_like(common::controlled());
+    let a = burn(&mut exact, 400);
+    let b = burn(&mut reused, 400);
+    let mut worst = 0.0f64;
+    for ((ra, fa), (rb, fb)) in a.iter().zip(&b) {
+        worst = worst.max((rb / ra - 1.0).abs());
+        // Thrust does not see the edge except through the throat radius.
+        assert!((fb / fa - 1.0).abs() < 1e-6, "{fa} vs {fb}");
+    }
+    // Reuse within 2e-3 in ln p_t and ln O/F: rate within a few 1e-3 (d ln ṙ/d ln p ≈ 0.8).
+    assert!(worst < 5e-3, "worst erosion-rate difference {worst:e}");
+    // ... and it does reuse (otherwise this test would test nothing): the rates differ.
+    assert!(worst > 0.0);
+    let (ta, tb) = (exact.state().r_throat_m, reused.state().r_throat_m);
+    let growth = |r: f64| r - common::s520_like(common::controlled()).state().r_throat_m;
+    assert!((growth(tb) / growth(ta) - 1.0).abs() < 1e-3, "{ta} vs {tb}");
+}
+
+#[test]
+fn edge_reuse_tolerance_is_checked() {
+    let mut m = common::s520_like(common::controlled());
+    let e = m.set_edge_reuse_tolerance(-1.0).unwrap_err();
+    assert!(e.to_string().contains("throat-edge reuse tolerance"), "{e}");
+}
+
+#[test]
+fn flying_mdot_min_reuses_its_chamber() {
+    let pa = 101_325.0;
+    let mut m = common::s520_like(common::controlled());
+    // Warm the caches along a few steps at ṁ_min, as the throttle law flies it.
+    for _ in 0..5 {
+        let lo = m.mdot_min(pa).unwrap();
+        let o = m.evaluate(FlowDemand::Total(lo), pa).unwrap();
+        m.advance(&o, 0.01).unwrap();
+    }
+    let lo = m.mdot_min(pa).unwrap();
+    // Asked twice in the same state: the same flow.
+    assert_eq!(m.mdot_min(pa).unwrap(), lo);
+    let flown = m.evaluate(FlowDemand::Total(lo), pa).unwrap();
+    // The same evaluation by a motor without any cache.
+    let fresh = common::s520_like(common::controlled());
+    let mut fresh = fresh;
+    fresh.set_state(*m.state());
+    let want = fresh.evaluate(FlowDemand::Total(lo), pa).unwrap();
+    assert!(
+        (flown.pc_pa / want.pc_pa - 1.0).abs() < 3e-9,
+        "{} vs {}",
+        flown.pc_pa,
+        want.pc_pa
+    );
+    assert!((flown.thrust_n / want.thrust_n - 1.0).abs() < 3e-9);
+    // On the separation limit (Eq. 33) to the iteration's tolerance.
+    let margin = hyflight_motor::separation::separation_margin(flown.pc_pa, flown.pe_pa, pa);
+    assert!(margin.abs() < 5e-9, "{margin:e}");
+}
