@@ -271,16 +271,79 @@ impl MinHistory {
     }
 }
 
-/// A throat-edge state and the chamber O/F and throat pressure it was computed at.
+/// A throat-edge state and the chamber O/F and throat pressure it was computed at, with the
+/// derivative of its fields with respect to ln p_t where the last two fresh edges give it.
 #[derive(Debug, Clone, Copy)]
 struct EdgeCache {
     of: f64,
     p_throat_pa: f64,
     edge: ThroatEdge,
+    /// d(fields)/d ln p_t and d ln O/F / d ln p_t along the line through the last two edges.
+    d_dlnp: Option<([f64; 8], f64)>,
+}
+
+/// The edge's fields that depend on the equilibrium: T, M, μ_film, x_i.
+fn edge_fields(e: &ThroatEdge) -> [f64; 8] {
+    let [a, b, c, d, f] = e.x;
+    [
+        e.t_k,
+        e.molar_mass_kg_mol,
+        e.viscosity_film_pa_s,
+        a,
+        b,
+        c,
+        d,
+        f,
+    ]
+}
+
+impl EdgeCache {
+    fn fresh(of: f64, p_throat_pa: f64, edge: ThroatEdge, last: Option<&EdgeCache>) -> Self {
+        // The line in (ln p_t, ln O/F) through the previous fresh edge and this one: along a
+        // throttle history the chamber moves along it (at constant O/F when controlled, with
+        // O/F following the flow at constant swirl).
+        let d_dlnp = last.and_then(|l| {
+            let dlnp = (p_throat_pa / l.p_throat_pa).ln();
+            let dlnof = (of / l.of).ln();
+            (dlnp.abs() > 1e-6 && dlnp.abs() < 0.05).then(|| {
+                let (a, b) = (edge_fields(&edge), edge_fields(&l.edge));
+                (std::array::from_fn(|k| (a[k] - b[k]) / dlnp), dlnof / dlnp)
+            })
+        });
+        EdgeCache {
+            of,
+            p_throat_pa,
+            edge,
+            d_dlnp,
+        }
+    }
+
+    /// The edge at throat pressure `p_t` and `of`: first order along the line of the last two
+    /// fresh edges where (p_t, O/F) lies on it (to 10 % of the step), else the edge itself.
+    fn at(&self, p_t: f64, of: f64) -> ThroatEdge {
+        let mut f = edge_fields(&self.edge);
+        if let Some((d, dof)) = self.d_dlnp {
+            let dlnp = (p_t / self.p_throat_pa).ln();
+            let off_line = (of / self.of).ln() - dof * dlnp;
+            if off_line.abs() <= 0.1 * (dof * dlnp).abs().max(1e-12) {
+                for (v, dv) in f.iter_mut().zip(d) {
+                    *v += dv * dlnp;
+                }
+            }
+        }
+        let [t_k, molar_mass_kg_mol, viscosity_film_pa_s, a, b, c, d, e] = f;
+        ThroatEdge {
+            t_k,
+            p_pa: p_t,
+            molar_mass_kg_mol,
+            viscosity_film_pa_s,
+            x: [a, b, c, d, e].map(|x| x.max(0.0)),
+        }
+    }
 }
 
 /// Default of [`Motor::set_edge_reuse_tolerance`].
-pub const EDGE_REUSE_TOL: f64 = 2e-3;
+pub const EDGE_REUSE_TOL: f64 = 5e-3;
 
 #[derive(Debug, Clone, Default)]
 struct WarmCache {
@@ -387,12 +450,14 @@ impl Motor {
     }
 
     /// How far the chamber may move before the throat-edge equilibrium of the erosion model is
-    /// computed afresh: the edge (temperature, molar mass, film viscosity, oxidizer fractions)
-    /// of the last fresh computation is reused, at the current throat pressure, while both
-    /// |ln(O/F / O/F₀)| and |ln(p_t / p_t,0)| stay within `tol` of the state it was computed at.
-    /// 0 computes it at every evaluation. Default [`EDGE_REUSE_TOL`] (2e-3): the erosion rate
-    /// then differs from the exact one by about 1e-3 relative at most on a reused step; in the
-    /// paper campaign the throat growth moves by at most 3.6e-5 relative (docs/speed.md).
+    /// computed afresh. Between fresh computations the edge (temperature, molar mass, film
+    /// viscosity, oxidizer fractions) is taken from the last fresh one, to first order along
+    /// the line in (ln p_t, ln O/F) through the last two fresh ones where the chamber is on
+    /// that line (else as it was), at the current throat pressure — while both
+    /// |ln(O/F / O/F₀)| and |ln(p_t / p_t,0)| stay within `tol` of the state it was computed
+    /// at. 0 computes it at every evaluation. Default [`EDGE_REUSE_TOL`] (5e-3): in the paper
+    /// campaign the throat-area growth then moves by at most 3e-6 relative and the apogee by
+    /// 2.4e-7 (docs/speed.md, "Coupled flight: profile and speed-up").
     pub fn set_edge_reuse_tolerance(&mut self, tol: f64) -> MotorResult<()> {
         self.edge_reuse_tol = non_negative("throat-edge reuse tolerance", tol)?;
         Ok(())
@@ -572,13 +637,7 @@ impl Motor {
                     && (ch.of / c.of).ln().abs() <= tol
             });
             let (edge, fresh) = match reuse {
-                Some(c) => (
-                    ThroatEdge {
-                        p_pa: p_t,
-                        ..c.edge
-                    },
-                    None,
-                ),
+                Some(c) => (c.at(p_t, ch.of), None),
                 None => {
                     let (edge, eq) = chamber::throat_edge(
                         &self.system,
@@ -589,11 +648,7 @@ impl Motor {
                         warm.throat,
                     )
                     .map_err(|e| self.with_state(e, s))?;
-                    let key = EdgeCache {
-                        of: ch.of,
-                        p_throat_pa: p_t,
-                        edge,
-                    };
+                    let key = EdgeCache::fresh(ch.of, p_t, edge, warm.edge);
                     (edge, Some((eq, key)))
                 }
             };
