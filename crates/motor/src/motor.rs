@@ -14,11 +14,12 @@
 
 use crate::chamber::{self, ChamberInput, ChamberSolution, EtaCstar, OxidizerIndices};
 use crate::cstar::{l_star_m, CstarEfficiency};
-use crate::erosion::{Erosion, ErosionModel};
-use crate::error::{non_negative, positive, MotorError, MotorResult};
+use crate::erosion::{Erosion, ErosionModel, ThroatEdge};
+use crate::error::{from_root_error, non_negative, positive, MotorError, MotorResult};
 use crate::of_control::{split_oxidizer, split_total, FlowSplit, OfTarget, SwirlLimit, SwirlMode};
 use crate::regression::{Grain, RegressionLaw};
 use crate::separation::separation_margin;
+use hyflight_numerics::{secant, SecantOptions, Tolerance};
 use hyflight_thermo::{Equilibrium, RocketSystem, Transport};
 use std::f64::consts::PI;
 use std::sync::{Arc, Mutex, MutexGuard};
@@ -218,17 +219,147 @@ struct Warm<'a> {
     chamber: Option<&'a ChamberSolution>,
     mdot_o: Option<f64>,
     throat: Option<&'a Equilibrium>,
+    edge: Option<&'a EdgeCache>,
+    /// The converged chamber balance for exactly this evaluation's inputs (skips the solve).
+    solved: Option<&'a Arc<ChamberSolution>>,
 }
+
+/// Where the last ṁ_min was found: the state, the ambient pressure and the flow.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct MinKey {
+    state: MotorState,
+    p_amb_pa: f64,
+    mdot_kg_s: f64,
+}
+
+/// The last three ṁ_min of consecutive calls, newest first: (t, ln ṁ_min).
+#[derive(Debug, Clone, Copy, Default)]
+struct MinHistory {
+    points: [(f64, f64); 3],
+    len: usize,
+}
+
+impl MinHistory {
+    fn push(&mut self, t_s: f64, ln_m: f64) {
+        // Not later than the newest (or NaN): a new history.
+        if self.len > 0 && t_s.partial_cmp(&self.points[0].0) != Some(std::cmp::Ordering::Greater) {
+            self.len = 0;
+        }
+        self.points.copy_within(0..2, 1);
+        self.points[0] = (t_s, ln_m);
+        self.len = (self.len + 1).min(3);
+    }
+
+    /// ln ṁ_min at `t_s` by quadratic extrapolation in time, where the last three calls were
+    /// evenly enough spaced (no gap more than 1.5 times another) and `t_s` is next.
+    fn extrapolate(&self, t_s: f64) -> Option<f64> {
+        if self.len < 3 {
+            return None;
+        }
+        let [(t0, x0), (t1, x1), (t2, x2)] = self.points;
+        let gaps = [t_s - t0, t0 - t1, t1 - t2];
+        let lo = gaps.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = gaps.iter().copied().fold(0.0, f64::max);
+        if !(lo > 0.0 && hi <= 1.5 * lo) {
+            return None;
+        }
+        let x = x0 * (t_s - t1) * (t_s - t2) / ((t0 - t1) * (t0 - t2))
+            + x1 * (t_s - t0) * (t_s - t2) / ((t1 - t0) * (t1 - t2))
+            + x2 * (t_s - t0) * (t_s - t1) / ((t2 - t0) * (t2 - t1));
+        // A start, not a result: only where it stays near the last root.
+        (x.is_finite() && (x - x0).abs() < 0.1).then_some(x)
+    }
+}
+
+/// A throat-edge state and the chamber O/F and throat pressure it was computed at, with the
+/// derivative of its fields with respect to ln p_t where the last two fresh edges give it.
+#[derive(Debug, Clone, Copy)]
+struct EdgeCache {
+    of: f64,
+    p_throat_pa: f64,
+    edge: ThroatEdge,
+    /// d(fields)/d ln p_t and d ln O/F / d ln p_t along the line through the last two edges.
+    d_dlnp: Option<([f64; 8], f64)>,
+}
+
+/// The edge's fields that depend on the equilibrium: T, M, μ_film, x_i.
+fn edge_fields(e: &ThroatEdge) -> [f64; 8] {
+    let [a, b, c, d, f] = e.x;
+    [
+        e.t_k,
+        e.molar_mass_kg_mol,
+        e.viscosity_film_pa_s,
+        a,
+        b,
+        c,
+        d,
+        f,
+    ]
+}
+
+impl EdgeCache {
+    fn fresh(of: f64, p_throat_pa: f64, edge: ThroatEdge, last: Option<&EdgeCache>) -> Self {
+        // The line in (ln p_t, ln O/F) through the previous fresh edge and this one: along a
+        // throttle history the chamber moves along it (at constant O/F when controlled, with
+        // O/F following the flow at constant swirl).
+        let d_dlnp = last.and_then(|l| {
+            let dlnp = (p_throat_pa / l.p_throat_pa).ln();
+            let dlnof = (of / l.of).ln();
+            (dlnp.abs() > 1e-6 && dlnp.abs() < 0.05).then(|| {
+                let (a, b) = (edge_fields(&edge), edge_fields(&l.edge));
+                (std::array::from_fn(|k| (a[k] - b[k]) / dlnp), dlnof / dlnp)
+            })
+        });
+        EdgeCache {
+            of,
+            p_throat_pa,
+            edge,
+            d_dlnp,
+        }
+    }
+
+    /// The edge at throat pressure `p_t` and `of`: first order along the line of the last two
+    /// fresh edges where (p_t, O/F) lies on it (to 10 % of the step), else the edge itself.
+    fn at(&self, p_t: f64, of: f64) -> ThroatEdge {
+        let mut f = edge_fields(&self.edge);
+        if let Some((d, dof)) = self.d_dlnp {
+            let dlnp = (p_t / self.p_throat_pa).ln();
+            let off_line = (of / self.of).ln() - dof * dlnp;
+            if off_line.abs() <= 0.1 * (dof * dlnp).abs().max(1e-12) {
+                for (v, dv) in f.iter_mut().zip(d) {
+                    *v += dv * dlnp;
+                }
+            }
+        }
+        let [t_k, molar_mass_kg_mol, viscosity_film_pa_s, a, b, c, d, e] = f;
+        ThroatEdge {
+            t_k,
+            p_pa: p_t,
+            molar_mass_kg_mol,
+            viscosity_film_pa_s,
+            x: [a, b, c, d, e].map(|x| x.max(0.0)),
+        }
+    }
+}
+
+/// Default of [`Motor::set_edge_reuse_tolerance`].
+pub const EDGE_REUSE_TOL: f64 = 5e-3;
 
 #[derive(Debug, Clone, Default)]
 struct WarmCache {
     chamber: Option<Arc<ChamberSolution>>,
     throat: Option<Equilibrium>,
+    edge: Option<EdgeCache>,
     mdot_o: Option<f64>,
     mdot_min: Option<f64>,
+    /// The ambient pressure of the last ṁ_min (Pa).
+    mdot_min_p_amb: Option<f64>,
     /// d(margin)/d ln ṁ at the last ṁ_min.
     mdot_min_slope: Option<f64>,
     min_chamber: Option<Arc<ChamberSolution>>,
+    /// Where `min_chamber` is the converged balance (the last ṁ_min's final evaluation).
+    min_key: Option<MinKey>,
+    min_history: MinHistory,
 }
 
 /// A motor: design, thermochemistry, state and warm-start caches.
@@ -242,6 +373,7 @@ pub struct Motor {
     viscous: RocketSystem,
     idx: OxidizerIndices,
     state: MotorState,
+    edge_reuse_tol: f64,
     cache: Mutex<WarmCache>,
 }
 
@@ -253,6 +385,7 @@ impl Clone for Motor {
             viscous: self.viscous.clone(),
             idx: self.idx,
             state: self.state,
+            edge_reuse_tol: self.edge_reuse_tol,
             cache: Mutex::new(self.cache().clone()),
         }
     }
@@ -290,6 +423,7 @@ impl Motor {
             viscous,
             idx,
             state,
+            edge_reuse_tol: EDGE_REUSE_TOL,
             cache: Mutex::new(WarmCache::default()),
         })
     }
@@ -312,6 +446,20 @@ impl Motor {
     pub fn set_swirl(&mut self, swirl: SwirlMode) -> MotorResult<()> {
         swirl.validate()?;
         self.design.swirl = swirl;
+        Ok(())
+    }
+
+    /// How far the chamber may move before the throat-edge equilibrium of the erosion model is
+    /// computed afresh. Between fresh computations the edge (temperature, molar mass, film
+    /// viscosity, oxidizer fractions) is taken from the last fresh one, to first order along
+    /// the line in (ln p_t, ln O/F) through the last two fresh ones where the chamber is on
+    /// that line (else as it was), at the current throat pressure — while both
+    /// |ln(O/F / O/F₀)| and |ln(p_t / p_t,0)| stay within `tol` of the state it was computed
+    /// at. 0 computes it at every evaluation. Default [`EDGE_REUSE_TOL`] (5e-3): in the paper
+    /// campaign the throat-area growth then moves by at most 3e-6 relative and the apogee by
+    /// 2.4e-7 (docs/speed.md, "Coupled flight: profile and speed-up").
+    pub fn set_edge_reuse_tolerance(&mut self, tol: f64) -> MotorResult<()> {
+        self.edge_reuse_tol = non_negative("throat-edge reuse tolerance", tol)?;
         Ok(())
     }
 
@@ -406,7 +554,20 @@ impl Motor {
         opts: EvalOptions,
     ) -> MotorResult<MotorOutput> {
         let mut cache = self.cache();
-        let (out, throat) = self.evaluate_inner(
+        // The flight loop flies ṁ_min itself where the throttle law says so: the chamber of
+        // that flow, state and ambient pressure was the last ṁ_min's final evaluation.
+        let solved = match cache.min_key {
+            Some(k)
+                if k.state == *s
+                    && k.p_amb_pa == p_amb_pa
+                    && demand == FlowDemand::Total(k.mdot_kg_s)
+                    && opts.eta_cstar_override.is_none() =>
+            {
+                cache.min_chamber.as_ref()
+            }
+            _ => None,
+        };
+        let (out, fresh) = self.evaluate_inner(
             s,
             demand,
             p_amb_pa,
@@ -415,12 +576,15 @@ impl Motor {
                 chamber: cache.chamber.as_deref(),
                 mdot_o: cache.mdot_o,
                 throat: cache.throat.as_ref(),
+                edge: cache.edge.as_ref(),
+                solved,
             },
         )?;
         cache.mdot_o = Some(out.mdot_o_kg_s);
         cache.chamber = Some(Arc::clone(&out.chamber));
-        if throat.is_some() {
-            cache.throat = throat;
+        if let Some((eq, edge)) = fresh {
+            cache.throat = Some(eq);
+            cache.edge = Some(edge);
         }
         Ok(out)
     }
@@ -432,7 +596,7 @@ impl Motor {
         p_amb_pa: f64,
         opts: EvalOptions,
         warm: Warm<'_>,
-    ) -> MotorResult<(MotorOutput, Option<Equilibrium>)> {
+    ) -> MotorResult<(MotorOutput, Option<(Equilibrium, EdgeCache)>)> {
         non_negative("ambient pressure", p_amb_pa)?;
         let split = self.split_guess(s, demand, warm.mdot_o)?;
         let a_t = s.throat_area_m2();
@@ -457,25 +621,44 @@ impl Motor {
             a_exit_m2: self.design.exit_area_m2,
             p_amb_pa,
         };
-        let ch = chamber::solve(&self.system, &input, eta, warm.chamber)
-            .map_err(|e| self.with_state(e, s))?;
-        let (erosion, throat) = if opts.erosion {
-            let (edge, eq) = chamber::throat_edge(
-                &self.system,
-                &self.viscous,
-                &self.idx,
-                &ch,
-                self.design.erosion.recovery_factor,
-                warm.throat,
-            )
-            .map_err(|e| self.with_state(e, s))?;
+        let ch = match warm.solved {
+            Some(c) => Arc::clone(c),
+            None => Arc::new(
+                chamber::solve(&self.system, &input, eta, warm.chamber)
+                    .map_err(|e| self.with_state(e, s))?,
+            ),
+        };
+        let (erosion, fresh) = if opts.erosion {
+            let p_t = ch.rocket.throat.p_pa;
+            let tol = self.edge_reuse_tol;
+            let reuse = warm.edge.filter(|c| {
+                tol > 0.0
+                    && (p_t / c.p_throat_pa).ln().abs() <= tol
+                    && (ch.of / c.of).ln().abs() <= tol
+            });
+            let (edge, fresh) = match reuse {
+                Some(c) => (c.at(p_t, ch.of), None),
+                None => {
+                    let (edge, eq) = chamber::throat_edge(
+                        &self.system,
+                        &self.viscous,
+                        &self.idx,
+                        &ch,
+                        self.design.erosion.recovery_factor,
+                        warm.throat,
+                    )
+                    .map_err(|e| self.with_state(e, s))?;
+                    let key = EdgeCache::fresh(ch.of, p_t, edge, warm.edge);
+                    (edge, Some((eq, key)))
+                }
+            };
             let g_t = ch.mdot_kg_s / a_t;
             let er = self
                 .design
                 .erosion
                 .erosion(&edge, 2.0 * s.r_throat_m, g_t)
                 .map_err(|e| self.with_state(e, s))?;
-            (Some(er), Some(eq))
+            (Some(er), fresh)
         } else {
             (None, None)
         };
@@ -497,10 +680,10 @@ impl Motor {
             isp_s: ch.isp_s,
             pe_pa: ch.pe_pa,
             p_amb_pa,
-            chamber: Arc::new(ch),
+            chamber: ch,
             erosion,
         };
-        Ok((out, throat))
+        Ok((out, fresh))
     }
 
     fn with_state(&self, e: MotorError, s: &MotorState) -> MotorError {
@@ -606,7 +789,7 @@ impl Motor {
 
     /// ṁ_min: the total flow at which the nozzle is on the Kalt–Badal separation limit at
     /// ambient pressure `p_amb_pa` (Eq. 33), in the current state and swirl mode. 0 in vacuum.
-    /// Found by a secant iteration on ln ṁ (the margin is close to 1.2 ln ṁ + const),
+    /// Found by a safeguarded secant iteration on ln ṁ (the margin is close to 1.2 ln ṁ + const),
     /// warm-started from the previous ṁ_min; erosion is not evaluated.
     /// The result may exceed [`Motor::mdot_max`] (the nozzle then separates even at full flow);
     /// the throttle law decides what to do with it.
@@ -621,9 +804,36 @@ impl Motor {
             erosion: false,
         };
         let mut cache = self.cache();
+        // Asked again in the same state at the same ambient pressure (the throttle law may ask
+        // twice in a step): the same answer.
+        if let Some(k) = cache.min_key {
+            if k.state == s && k.p_amb_pa == p_amb_pa {
+                return Ok(k.mdot_kg_s);
+            }
+        }
+        // Start from the last call's slope (≈ 1.2: p_e ∝ p_c ∝ ṁ, margin = ln p_e + 0.2 ln p_c).
+        let slope0 = cache.mdot_min_slope.unwrap_or(1.2);
+        // Start from the last call's ṁ_min, moved for the change of ambient pressure: at a
+        // given flow p_c and p_e do not depend on p_a, so the margin
+        // ln(p_e/p_a) − ln((2/3)(p_c/p_a)^−0.2) falls by exactly 1.2 Δln p_a; one Newton step
+        // with the last slope takes that out, and only the change of the motor's state is left
+        // for the iteration.
+        // Where ṁ_min was asked for in the last three steps, its quadratic extrapolation in
+        // time is closer still (the state and p_a change smoothly along the flight).
+        let x0 = match (
+            cache.min_history.extrapolate(s.t_s),
+            cache.mdot_min,
+            cache.mdot_min_p_amb,
+        ) {
+            (Some(x), _, _) => x,
+            (None, Some(m), Some(pa)) if m.is_finite() && m > 0.0 && pa > 0.0 => {
+                m.ln() + 1.2 * (p_amb_pa / pa).ln() / slope0.clamp(0.2, 5.0)
+            }
+            _ => (0.3 * self.mdot_max()?).ln(),
+        };
         let mut warm = cache.min_chamber.take().or_else(|| cache.chamber.clone());
-        let mut margin = |motor: &Motor, ln_m: f64| -> MotorResult<f64> {
-            let (out, _) = motor.evaluate_inner(
+        let margin = |ln_m: f64| -> MotorResult<f64> {
+            let (out, _) = self.evaluate_inner(
                 &s,
                 FlowDemand::Total(ln_m.exp()),
                 p_amb_pa,
@@ -632,97 +842,56 @@ impl Motor {
                     chamber: warm.as_deref(),
                     mdot_o: None,
                     throat: None,
+                    edge: None,
+                    solved: None,
                 },
             )?;
             let m = separation_margin(out.pc_pa, out.pe_pa, p_amb_pa);
             warm = Some(out.chamber);
             Ok(m)
         };
-        let m0 = match cache.mdot_min {
-            Some(m) if m.is_finite() && m > 0.0 => m,
-            _ => 0.3 * self.mdot_max()?,
-        };
-        // Converged when the margin (≈ 1.2 ln ṁ + const) is below 2e-9, i.e. ṁ to ~2e-9
-        // relative — the chamber balance itself is converged to 1e-9 in p_c.
-        const TOL: f64 = 2e-9;
+        // Converged when the margin (≈ 1.2 ln ṁ + const) is below 5e-9, i.e. ṁ to ~4e-9
+        // relative: four times the margin's own noise, which is the chamber balance's
+        // convergence of 1e-9 in ln p_c (× 1.2).
+        const TOL: f64 = 5e-9;
         const MAX_ITER: usize = 80;
-        let mut x = m0.ln();
-        let mut f = margin(self, x)?;
-        let not_finite = |f: f64, x: f64| MotorError::NotConverged {
-            what: "separation-limited flow (Eq. 33)",
-            iterations: 0,
-            residual: f,
-            tolerance: TOL,
-            context: format!(
-                "the separation margin is not finite at flow {} kg/s (ambient pressure {p_amb_pa} \
-                 Pa, t = {} s)",
-                x.exp(),
-                s.t_s
-            ),
-        };
-        if !f.is_finite() {
-            return Err(not_finite(f, x));
-        }
-        let mut prev: Option<(f64, f64)> = None;
-        // Start from the last call's slope (≈ 1.2: p_e ∝ p_c ∝ ṁ, margin = ln p_e + 0.2 ln p_c).
-        let mut slope = cache.mdot_min_slope.unwrap_or(1.2);
         // Safeguard: the margin rises with ṁ, so every evaluation narrows a bracket
         // [lo (margin < 0), hi (margin > 0)]; a secant step leaving it is replaced by bisection,
         // and a bracket narrower than X_TOL in ln ṁ is converged (this also ends the iteration
-        // where the margin has a kink or a jump, e.g. where the swirl number reaches 0).
+        // where the margin has a kink or a jump, e.g. where the swirl number reaches 0). Steps
+        // are kept moderate (the chamber iteration warm-starts from the last solution), and
+        // after 12 evaluations the bracket is bisected.
         const X_TOL: f64 = 1e-10;
-        let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
-        let mut it = 1;
-        while f.abs() > TOL {
-            if f < 0.0 {
-                lo = lo.max(x);
-            } else {
-                hi = hi.min(x);
-            }
-            if hi - lo < X_TOL {
-                break;
-            }
-            slope = match prev {
-                Some((xp, fp)) if (x - xp).abs() > 1e-7 => (f - fp) / (x - xp),
-                _ => slope,
-            };
-            if !(slope.is_finite() && (0.2..=5.0).contains(&slope)) {
-                slope = 1.2;
-            }
-            prev = Some((x, f));
-            // Keep steps moderate: the chamber iteration warm-starts from the last solution.
-            let mut next = x - (f / slope).clamp(-2.0, 2.0);
-            if lo.is_finite() && hi.is_finite() && !(next > lo && next < hi) || it > 12 {
-                next = if lo.is_finite() && hi.is_finite() {
-                    0.5 * (lo + hi)
-                } else {
-                    next
-                };
-            }
-            x = next;
-            f = margin(self, x)?;
-            if !f.is_finite() {
-                return Err(not_finite(f, x));
-            }
-            it += 1;
-            if it >= MAX_ITER && f.abs() > TOL {
-                return Err(MotorError::NotConverged {
-                    what: "separation-limited flow (Eq. 33)",
-                    iterations: it,
-                    residual: f,
-                    tolerance: TOL,
-                    context: format!(
-                        "ambient pressure {p_amb_pa} Pa, last flow {} kg/s, t = {} s",
-                        x.exp(),
-                        s.t_s
-                    ),
-                });
-            }
-        }
-        let m = x.exp();
+        let secant_opts = SecantOptions {
+            min_secant_step: 1e-7,
+            max_step: 2.0,
+            bisect_after: 13,
+            ..SecantOptions::new(Tolerance::new(X_TOL, TOL, MAX_ITER), slope0, 0.2, 5.0)
+        };
+        let root =
+            secant(margin, x0, f64::NEG_INFINITY, f64::INFINITY, &secant_opts).map_err(|e| {
+                from_root_error(
+                    e,
+                    "separation-limited flow (Eq. 33)",
+                    TOL,
+                    format!(
+                    "iterating on ln of the total flow (kg/s) at ambient pressure {p_amb_pa} Pa, \
+                     t = {} s",
+                    s.t_s
+                ),
+                )
+            })?;
+        let m = root.x.exp();
         cache.mdot_min = Some(m);
-        cache.mdot_min_slope = Some(slope);
+        cache.mdot_min_p_amb = Some(p_amb_pa);
+        cache.mdot_min_slope = root.slope;
         cache.min_chamber = warm;
+        cache.min_key = Some(MinKey {
+            state: s,
+            p_amb_pa,
+            mdot_kg_s: m,
+        });
+        cache.min_history.push(s.t_s, root.x);
         Ok(m)
     }
 }
