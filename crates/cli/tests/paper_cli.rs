@@ -91,16 +91,19 @@ fn negative_gross_mass_is_a_clear_error() {
 }
 
 #[test]
-fn zero_threads_is_a_clear_error() {
-    let o = Command::new(env!("CARGO_BIN_EXE_hyflight"))
-        .args(["paper", "--threads", "0", "--out"])
-        .arg(std::env::temp_dir().join("hyflight-never"))
-        .output()
-        .unwrap();
-    assert!(!o.status.success());
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(
-        err.contains("--threads") && err.contains("at least 1"),
-        "{err}"
-    );
+fn zero_and_huge_thread_counts_are_clear_errors() {
+    for n in ["0", "100000"] {
+        let o = Command::new(env!("CARGO_BIN_EXE_hyflight"))
+            .args(["paper", "--threads", n, "--out"])
+            .arg(std::env::temp_dir().join("hyflight-never"))
+            .output()
+            .unwrap();
+        assert!(!o.status.success());
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            err.contains("--threads") && err.contains("must be in [1, 256]"),
+            "{err}"
+        );
+    }
+    assert!(!std::env::temp_dir().join("hyflight-never").exists());
 }

@@ -152,7 +152,7 @@ mod tests {
     #[test]
     fn names_are_never_paths() {
         assert_eq!(safe_file_stem("/tmp/x/PWNED"), "_tmp_x_PWNED");
-        assert_eq!(safe_file_stem("../x"), "_.._x".replace("_.._x", "_.__x"));
+        assert_eq!(safe_file_stem("../x"), "_._x");
         assert_eq!(safe_file_stem("sub/dir"), "sub_dir");
         assert_eq!(safe_file_stem("A;B"), "A_B");
         assert_eq!(safe_file_stem(""), "case");

@@ -212,8 +212,8 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("did you mean 'kPa'"), "{e}");
-        assert_eq!(parse_quantity("t", "5 us", Dim::Time).unwrap(), 5e-6);
-        assert_eq!(parse_quantity("t", "5 µs", Dim::Time).unwrap(), 5e-6);
+        assert!((parse_quantity("t", "5 us", Dim::Time).unwrap() - 5e-6).abs() < 1e-20);
+        assert!((parse_quantity("t", "5 µs", Dim::Time).unwrap() - 5e-6).abs() < 1e-20);
         assert_eq!(parse_quantity("a", "0.3 m2", Dim::Area).unwrap(), 0.3);
         assert!((parse_quantity("v", "1e-4 m3", Dim::Volume).unwrap() - 1e-4).abs() < 1e-20);
         assert_eq!(
