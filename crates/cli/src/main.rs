@@ -3,6 +3,7 @@
 //! Every subcommand lives in its own module (`cmd_*.rs`); models live in the library crates.
 
 mod cmd_flight;
+mod cmd_identify;
 mod cmd_motor;
 mod cmd_paper;
 mod cmd_rocket;
@@ -42,6 +43,8 @@ enum Command {
     Motor(cmd_motor::Args),
     /// Reproduce the paper's whole campaign (36 flights, Appendix A, Isp shares)
     Paper(cmd_paper::Args),
+    /// Fit case parameters to facts (Levenberg-Marquardt) and predict held-out facts
+    Identify(cmd_identify::Args),
 }
 
 fn main() -> ExitCode {
@@ -53,6 +56,7 @@ fn main() -> ExitCode {
         Command::Simulate(a) => cmd_flight::run_simulate(a),
         Command::Motor(a) => cmd_motor::run(a),
         Command::Paper(a) => cmd_paper::run(a),
+        Command::Identify(a) => cmd_identify::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -49,7 +49,13 @@ pub struct MotorModels {
     pub erosion: ErosionModel,
     /// Post-combustion chamber volume, m³ (0 in the paper's conceptual design).
     pub post_chamber_volume_m3: f64,
+    /// The constant C of the separation criterion p_e/p_a = C (p_c/p_a)^(−0.2) (Eq. 33; Kalt &
+    /// Badal's 2/3, [`KALT_BADAL_COEFFICIENT`]). Another C is a model variant, not the paper's.
+    pub separation_coefficient: f64,
 }
+
+/// Kalt & Badal's constant of Eq. 33.
+pub const KALT_BADAL_COEFFICIENT: f64 = 2.0 / 3.0;
 
 impl Default for MotorModels {
     fn default() -> Self {
@@ -57,6 +63,7 @@ impl Default for MotorModels {
             cstar: CstarEfficiency::paper(),
             erosion: ErosionModel::paper(),
             post_chamber_volume_m3: 0.0,
+            separation_coefficient: KALT_BADAL_COEFFICIENT,
         }
     }
 }
@@ -199,6 +206,9 @@ pub struct HybridEngine {
     r_throat0_m: f64,
     m_ox0_kg: f64,
     m_fuel0_kg: f64,
+    /// (C / (2/3))^(1/1.2): the separation criterion with constant C at ambient pressure p_a is
+    /// Kalt & Badal's at p_a times this factor (see [`HybridEngine::with_separation_coefficient`]).
+    separation_pa_scale: f64,
 }
 
 impl HybridEngine {
@@ -210,7 +220,24 @@ impl HybridEngine {
             r_throat0_m: s.r_throat_m,
             m_ox0_kg: s.m_ox_kg,
             m_fuel0_kg: s.m_fuel_kg,
+            separation_pa_scale: 1.0,
         }
+    }
+
+    /// The same engine with the separation criterion p_e/p_a = C (p_c/p_a)^(−0.2) (Eq. 33 has
+    /// C = 2/3). Exact rewrite: p_e p_c^0.2 = C p_a^1.2 = (2/3) (s p_a)^1.2 with
+    /// s = (3C/2)^(1/1.2), and p_c, p_e of the frozen nozzle do not depend on p_a, so the limit
+    /// with C at p_a is Kalt & Badal's at s p_a. Only the throttle's lower bound sees s.
+    pub fn with_separation_coefficient(mut self, c: f64) -> FlightResult<Self> {
+        if !(c.is_finite() && c > 0.0) {
+            return Err(FlightError::OutOfRange {
+                field: "separation coefficient",
+                value: c,
+                bound: "must be > 0".into(),
+            });
+        }
+        self.separation_pa_scale = (c / KALT_BADAL_COEFFICIENT).powf(1.0 / 1.2);
+        Ok(self)
     }
 
     /// The motor (its current state and design).
@@ -280,7 +307,10 @@ impl Engine for HybridEngine {
     fn flow_range(&self, q: &EngineQuery) -> FlightResult<FlowRange> {
         let wrap = Self::wrap(q.t_s);
         let max = self.motor.mdot_max().map_err(&wrap)?;
-        let min = self.motor.mdot_min(q.ambient_pressure_pa).map_err(&wrap)?;
+        let min = self
+            .motor
+            .mdot_min(self.separation_pa_scale * q.ambient_pressure_pa)
+            .map_err(&wrap)?;
         Ok(FlowRange {
             min_kg_s: min.min(max),
             max_kg_s: max,
@@ -296,7 +326,7 @@ impl Engine for HybridEngine {
         let max = self.motor.mdot_max().map_err(&wrap)?;
         Ok(self
             .motor
-            .mdot_min(q.ambient_pressure_pa)
+            .mdot_min(self.separation_pa_scale * q.ambient_pressure_pa)
             .map_err(&wrap)?
             .min(max))
     }
@@ -310,7 +340,7 @@ impl Engine for HybridEngine {
         ev: &HybridEvaluation,
     ) -> FlightResult<bool> {
         let o = &ev.motor;
-        Ok(separation_margin(o.pc_pa, o.pe_pa, o.p_amb_pa) >= 0.0)
+        Ok(separation_margin(o.pc_pa, o.pe_pa, self.separation_pa_scale * o.p_amb_pa) >= 0.0)
     }
 
     fn evaluate(&self, q: &EngineQuery, mdot_request_kg_s: f64) -> FlightResult<HybridEvaluation> {

@@ -186,7 +186,8 @@ pub fn fly_hybrid(case: &HybridCase, system: &RocketSystem) -> FlightResult<Hybr
     let atmosphere = StandardAtmosphere::new();
     let fly_with = |swirl: SwirlMode| -> FlightResult<(FlightOutcome<MotorSample>, HybridEngine)> {
         let motor = motor_from_sizing(&sized, system.clone(), swirl, &case.models)?;
-        let mut engine = HybridEngine::new(motor);
+        let mut engine = HybridEngine::new(motor)
+            .with_separation_coefficient(case.models.separation_coefficient)?;
         // The metrics are computed from the record's motor channels: always recorded.
         let config = FlightConfig {
             record: true,

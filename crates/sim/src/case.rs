@@ -140,6 +140,17 @@ pub struct HybridSpec {
     pub cstar: CstarSpec,
     #[serde(default)]
     pub erosion: ErosionSpec,
+    #[serde(default)]
+    pub separation: SeparationSpec,
+}
+
+/// `[engine.separation]`: the nozzle separation criterion p_e/p_a = C (p_c/p_a)^(−0.2) (Eq. 33).
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SeparationSpec {
+    /// C (Kalt & Badal: 2/3). Another value is a model variant (docs/fidelity.md).
+    #[serde(default)]
+    pub coefficient: Option<f64>,
 }
 
 /// `[engine.search]`: the constant-Sg search of an uncontrolled rocket.
@@ -825,6 +836,15 @@ fn hybrid_case(
     }
     if let Some(v) = e.recovery_factor {
         m.erosion.recovery_factor = positive("engine.erosion.recovery_factor", v, "")?;
+    }
+    if let Some(v) = h.separation.coefficient {
+        m.separation_coefficient = check(
+            "engine.separation.coefficient",
+            v,
+            "",
+            |v| v > 0.0 && v < 1.0,
+            "must be in (0, 1) (Kalt & Badal: 2/3)",
+        )?;
     }
     if let Some(q) = &h.post_chamber_volume {
         let f = "engine.post_chamber_volume";

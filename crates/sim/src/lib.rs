@@ -26,6 +26,7 @@
 pub mod campaign;
 pub mod case;
 mod error;
+pub mod identify;
 pub mod output;
 pub mod paper;
 pub mod scenario;
@@ -34,5 +35,6 @@ pub mod units;
 
 pub use campaign::{Campaign, CampaignResult};
 pub use error::{error_chain, SimError, SimResult};
+pub use identify::{Identification, IdentifyResult};
 pub use scenario::{Flight, Flown, Scenario};
 pub use trajectory::Trajectory;

@@ -88,10 +88,10 @@ pub const PAPER_NUMBERS: &[PaperNumber] = &[
     ),
     n!(
         "sizing.aspect_ratio_sg8",
-        "aspect ratio at Sg = 8 (2100 kg, O/F 1.9)",
+        "largest aspect ratio of the 2100 kg rocket at O/F 2.0, sized at Sg = 8 (Fig. 6)",
         Value(7.73),
         "7.73",
-        "§IV.B"
+        "§IV.B, Fig. 6"
     ),
     n!(
         "sizing.m2100.diameter_m",
