@@ -14,7 +14,8 @@ use hyflight_flight::control::ControlLaw;
 use hyflight_flight::hybrid_flight::{HybridFlight, OfControl};
 use hyflight_flight::share::IspShares;
 use hyflight_sim::campaign::{law_name, AppendixRun, CaseRun, GROSS_MASSES_KG, GROSS_OFS};
-use hyflight_sim::{output, Campaign, SimError, Trajectory};
+use hyflight_sim::identify::IdentifiedValues;
+use hyflight_sim::{output, Campaign, CampaignResult, SimError, Trajectory};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use std::fmt::Write as _;
@@ -45,7 +46,8 @@ pub struct Args {
 
 /// What `hyflight paper` owns in its output folder (cleared before a run writes, so that the
 /// folder holds exactly that run).
-const OWNED: [&str; 7] = [
+const OWNED: [&str; 8] = [
+    "identified",
     "table1.csv",
     "share.csv",
     "appendix_a.csv",
@@ -87,32 +89,354 @@ pub fn run(a: Args) -> CliResult<()> {
         }
         other => other.into(),
     })?;
-    let k_cd = campaign.cases.first().map_or(APPENDIX_A_K_CD, |c| c.k_cd);
+    // The identified variant: the same grid with the values of
+    // cases/identify/paper_identified.toml (a given --k-cd is kept in both variants).
+    let mut values = IdentifiedValues::paper()?;
+    if a.k_cd.is_some() {
+        values.value.retain(|v| v.path != "drag.k_cd");
+    }
+    let identified = campaign.with_identified(&values)?;
     // The destination is checked before the campaign spends its time, and cleared of an earlier
     // run's files (only what this command writes).
     output::prepare_dir(&a.out)?;
     output::clear_owned(&a.out, &OWNED)?;
+    let id_dir = a.out.join("identified");
+    output::prepare_dir(&id_dir)?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(a.threads.unwrap_or(0))
         .build()
         .map_err(|e| CliError::input("--threads", e.to_string()))?;
-    let hash = campaign.sha256();
-    let bar = ProgressBar::new(campaign.len() as u64);
+    let bar = ProgressBar::new((campaign.len() + identified.len()) as u64);
     bar.set_style(
         ProgressStyle::with_template("{prefix} [{bar:40}] {pos}/{len} flights, {elapsed}")
             .unwrap_or_else(|_| ProgressStyle::default_bar())
             .progress_chars("=> "),
     );
     bar.set_prefix("hyflight paper");
-    let result = pool.install(|| campaign.run(&|| bar.inc(1)))?;
+    let (stated, ident) = pool.install(|| {
+        rayon::join(
+            || campaign.run(&|| bar.inc(1)),
+            || identified.run(&|| bar.inc(1)),
+        )
+    });
+    let (stated, ident) = (stated?, ident?);
     bar.finish_and_clear();
     let flown = start.elapsed().as_secs_f64();
+    let note = identified_note(&values);
+    let mut failures = write_variant(&a.out, &stated, &a, &pool, flown, start, "")?;
+    failures += write_variant(&id_dir, &ident, &a, &pool, flown, start, &note)?;
+    // The top report: paper, as stated and identified side by side, then the as-stated details.
+    let top = side_by_side(&stated, &ident, &values)
+        + &report(
+            &stated.runs,
+            &stated.appendix,
+            stated.appendix_a_k_cd,
+            &stated.sha256,
+            start.elapsed().as_secs_f64(),
+            "",
+        );
+    output::write_text(&a.out.join("report.md"), &top)?;
+    let total = start.elapsed().as_secs_f64();
+    println!(
+        "hyflight paper: {} flights + Appendix A, as stated and identified, in {:.2} s ({:.2} s \
+         flying, {} threads) -> {}",
+        stated.runs.len(),
+        total,
+        flown,
+        pool.current_num_threads(),
+        a.out.display()
+    );
+    print_summary(&stated.runs);
+    println!("identified ({}):", identified_values_str(&values));
+    print_summary(&ident.runs);
+    if failures > 0 {
+        return Err(CliError::CasesFailed {
+            failed: failures,
+            total: stated.runs.len()
+                + stated.appendix.len()
+                + ident.runs.len()
+                + ident.appendix.len(),
+        });
+    }
+    Ok(())
+}
+
+/// The identified values, one line.
+fn identified_values_str(v: &IdentifiedValues) -> String {
+    v.value
+        .iter()
+        .map(|x| format!("{} = {:.6}", x.path, x.value))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// What the identified variant's report says first.
+fn identified_note(v: &IdentifiedValues) -> String {
+    format!(
+        "**Identified variant**: the as-stated campaign with {} (from `{}`, {}; \
+         cases/identify/paper_identified.toml, docs/fidelity.md). φ_in is identified from Eq. 39's \
+         level, the wax density from the §IV.B aspect ratios, k_CD from Appendix A law (b); every \
+         other number below is a prediction. The substitutes listed below otherwise stand.\n",
+        identified_values_str(v),
+        v.command,
+        v.date_utc
+    )
+}
+
+/// paper | as stated | identified, for the numbers the paper prints (docs/fidelity.md).
+fn side_by_side(stated: &CampaignResult, ident: &CampaignResult, v: &IdentifiedValues) -> String {
+    use hyflight_sim::paper::printed;
+    type Cell<'a> = &'a dyn Fn(&CampaignResult) -> Option<String>;
+    let mut r = String::new();
+    let _ = writeln!(r, "# Paper, as stated and identified\n");
+    let _ = writeln!(
+        r,
+        "**as stated**: the spec as written (`./`, details below). **identified**: the same \
+         campaign with {} (`identified/`; from `{}`, {}). The identified values are fitted to \
+         Eq. 39's level (φ_in), the §IV.B aspect-ratio range (wax density) and Appendix A law (b) \
+         (k_CD); every other row is a prediction. docs/fidelity.md has the identification and what \
+         stays open.\n",
+        identified_values_str(v),
+        v.command,
+        v.date_utc
+    );
+    let _ = writeln!(r, "| quantity | paper | as stated | identified |");
+    let _ = writeln!(r, "|---|---|---|---|");
+    let mut row = |what: &str, paper: &str, cell: Cell| {
+        let f = |c: &CampaignResult| cell(c).unwrap_or_else(|| "n/a".into());
+        let _ = writeln!(r, "| {what} | {paper} | {} | {} |", f(stated), f(ident));
+    };
+    let app = |law: ControlLaw| {
+        move |c: &CampaignResult| {
+            c.appendix
+                .iter()
+                .find(|a| a.law == law)
+                .and_then(|a| a.result.as_ref().ok())
+                .map(|o| o.summary.clone())
+        }
+    };
+    let m = |mass: f64, of: f64, ctl: OfControl| {
+        move |c: &CampaignResult| find(&c.runs, mass, of, ctl).map(|(f, _)| f.metrics)
+    };
+    let (c19, u19) = (
+        m(2100.0, 1.9, OfControl::Controlled),
+        m(2100.0, 1.9, OfControl::Uncontrolled),
+    );
+    row(
+        "Appendix A law (b) apogee (fitted: k_CD)",
+        printed("appendix_a.law_b.apogee_m"),
+        &|c| app(ControlLaw::B)(c).map(|s| format!("{:.1} km", s.apogee_m / 1e3)),
+    );
+    row(
+        "Appendix A law (a) apogee",
+        printed("appendix_a.law_a.apogee_m"),
+        &|c| app(ControlLaw::A)(c).map(|s| format!("{:.1} km", s.apogee_m / 1e3)),
+    );
+    row(
+        "Appendix A law (a) reaches the surface",
+        printed("appendix_a.law_a.surface_reached_s"),
+        &|c| {
+            app(ControlLaw::A)(c)
+                .and_then(|s| s.surface_reached_s)
+                .map(|t| format!("{t:.2} s"))
+        },
+    );
+    let sized = |c: &CampaignResult| -> Vec<f64> {
+        c.runs
+            .iter()
+            .filter_map(|x| x.result.as_ref().ok())
+            .map(|(f, _)| f.sized.aspect_ratio)
+            .collect()
+    };
+    row(
+        "aspect ratios (fitted: wax density)",
+        printed("sizing.aspect_ratio"),
+        &|c| Some(range_str(&sized(c), 2)),
+    );
+    row(
+        "diameter, 2100 kg, O/F 1.9",
+        printed("sizing.m2100.diameter_m"),
+        &|c| {
+            find(&c.runs, 2100.0, 1.9, OfControl::Controlled)
+                .map(|(f, _)| format!("{:.1} mm", 1e3 * f.sized.diameter_m))
+        },
+    );
+    row(
+        "2100 kg O/F 1.9 controlled: apogee",
+        printed("m2100.of1.9.controlled.apogee_m"),
+        &|c| c19(c).map(|m| format!("{:.1} km", m.apogee_m / 1e3)),
+    );
+    row(
+        "… averaged Isp",
+        printed("m2100.of1.9.controlled.isp_avg_s"),
+        &|c| c19(c).map(|m| format!("{:.1} s", m.isp_avg_s)),
+    );
+    row(
+        "… Sg range",
+        printed("m2100.of1.9.controlled.swirl_range"),
+        &|c| c19(c).map(|m| format!("{:.2}–{:.2}", m.swirl_min, m.swirl_max)),
+    );
+    row(
+        "… deepest throttle",
+        printed("m2100.of1.9.controlled.throttle_min"),
+        &|c| c19(c).map(|m| format!("{:.1} %", 100.0 * m.throttle_min)),
+    );
+    row(
+        "… reaches the singular surface",
+        printed("m2100.of1.9.controlled.surface_reached_s"),
+        &|c| {
+            c19(c)
+                .and_then(|m| m.surface_reached_s)
+                .map(|t| format!("{t:.2} s"))
+        },
+    );
+    row(
+        "… last singular arc from",
+        printed("m2100.of1.9.controlled.singular_arc_start_s"),
+        &|c| {
+            c19(c)
+                .and_then(|m| m.singular_arc_start_s)
+                .map(|t| format!("{t:.2} s"))
+        },
+    );
+    row(
+        "… weighted η_c*",
+        printed("m2100.of1.9.controlled.cstar_eff_weighted"),
+        &|c| c19(c).map(|m| format!("{:.2} %", 100.0 * m.cstar_eff_weighted)),
+    );
+    row(
+        "… weighted throat growth",
+        printed("m2100.of1.9.controlled.throat_growth_weighted"),
+        &|c| c19(c).map(|m| format!("{:.2} %", 100.0 * m.throat_area_growth_weighted)),
+    );
+    row(
+        "2100 kg O/F 1.9 uncontrolled: constant Sg",
+        printed("m2100.of1.9.uncontrolled.constant_swirl"),
+        &|c| {
+            u19(c)
+                .and_then(|m| m.constant_swirl)
+                .map(|s| format!("{s:.3}"))
+        },
+    );
+    row(
+        "… O/F range",
+        printed("m2100.of1.9.uncontrolled.of_range"),
+        &|c| u19(c).map(|m| format!("{:.2}–{:.2}", m.of_min, m.of_max)),
+    );
+    row(
+        "… deepest throttle",
+        printed("m2100.of1.9.uncontrolled.throttle_min"),
+        &|c| u19(c).map(|m| format!("{:.1} %", 100.0 * m.throttle_min)),
+    );
+    row(
+        "… weighted η_c*",
+        printed("m2100.of1.9.uncontrolled.cstar_eff_weighted"),
+        &|c| u19(c).map(|m| format!("{:.2} %", 100.0 * m.cstar_eff_weighted)),
+    );
+    row(
+        "… weighted throat growth",
+        printed("m2100.of1.9.uncontrolled.throat_growth_weighted"),
+        &|c| u19(c).map(|m| format!("{:.2} %", 100.0 * m.throat_area_growth_weighted)),
+    );
+    let growth = |mass: f64| {
+        move |c: &CampaignResult| -> Option<String> {
+            let v: Vec<f64> = flown_ofs(&c.runs)
+                .iter()
+                .filter_map(|&of| find(&c.runs, mass, of, OfControl::Controlled))
+                .map(|(f, _)| 100.0 * f.metrics.throat_area_growth_final)
+                .collect();
+            Some(range_str(&v, 2) + " %")
+        }
+    };
+    row(
+        "throat-area growth, controlled, 2100 kg",
+        printed("m2100.controlled.throat_growth_final"),
+        &growth(2100.0),
+    );
+    row(
+        "throat-area growth, controlled, 233 kg",
+        printed("m233.controlled.throat_growth_final"),
+        &growth(233.0),
+    );
+    for (key, mass, of, isp) in [
+        ("m233.of1.9.controlled.isp_avg_s", 233.0, 1.9, true),
+        ("m233.of1.8.controlled.apogee_m", 233.0, 1.8, false),
+        ("m700.of1.9.controlled.isp_avg_s", 700.0, 1.9, true),
+        ("m700.of1.8.controlled.apogee_m", 700.0, 1.8, false),
+    ] {
+        let what = format!(
+            "{mass:.0} kg O/F {of:.1} controlled: {}",
+            if isp { "averaged Isp" } else { "apogee" }
+        );
+        row(&what, printed(key), &move |c| {
+            m(mass, of, OfControl::Controlled)(c).map(|m| {
+                if isp {
+                    format!("{:.1} s", m.isp_avg_s)
+                } else {
+                    format!("{:.1} km", m.apogee_m / 1e3)
+                }
+            })
+        });
+    }
+    let gains = |c: &CampaignResult, apogee: bool| -> Vec<f64> {
+        let mut v = Vec::new();
+        for &mass in &flown_masses(&c.runs) {
+            for &of in &flown_ofs(&c.runs) {
+                if let (Some((a, _)), Some((b, _))) = (
+                    find(&c.runs, mass, of, OfControl::Controlled),
+                    find(&c.runs, mass, of, OfControl::Uncontrolled),
+                ) {
+                    v.push(if apogee {
+                        pct(a.metrics.apogee_m, b.metrics.apogee_m)
+                    } else {
+                        pct(a.metrics.isp_avg_s, b.metrics.isp_avg_s)
+                    });
+                }
+            }
+        }
+        v
+    };
+    row("Isp gain of control", printed("gain.isp"), &|c| {
+        Some(signed_range_str(&gains(c, false), 2) + " %")
+    });
+    row("apogee gain of control", printed("gain.apogee"), &|c| {
+        Some(signed_range_str(&gains(c, true), 2) + " %")
+    });
+    row(
+        "|Eq. 36 − flight|",
+        printed("share.eq36_residual_s"),
+        &|c| {
+            let v: Vec<f64> = c
+                .runs
+                .iter()
+                .filter_map(|x| x.result.as_ref().ok().and_then(|(_, s)| s.as_ref()))
+                .map(|s| (s.isp_eq36_s - s.isp_flight_s).abs())
+                .collect();
+            Some(range_str(&v, 3) + " s")
+        },
+    );
+    let _ = writeln!(r);
+    r
+}
+
+/// One variant's files in `out`: tables, flight folders, figures, metadata and report.md.
+/// Returns the number of failures (flights and folders), each reported on stderr.
+fn write_variant(
+    out: &Path,
+    result: &CampaignResult,
+    a: &Args,
+    pool: &rayon::ThreadPool,
+    flown: f64,
+    start: Instant,
+    note: &str,
+) -> CliResult<usize> {
     let runs = &result.runs;
     let appendix = &result.appendix;
-
-    output::write_csv_rows(&a.out.join("table1.csv"), &result.table1())?;
-    output::write_csv_rows(&a.out.join("share.csv"), &result.share())?;
-    output::write_csv_rows(&a.out.join("appendix_a.csv"), &result.appendix_a())?;
+    let hash = &result.sha256;
+    let k_cd = result.appendix_a_k_cd;
+    output::write_csv_rows(&out.join("table1.csv"), &result.table1())?;
+    output::write_csv_rows(&out.join("share.csv"), &result.share())?;
+    output::write_csv_rows(&out.join("appendix_a.csv"), &result.appendix_a())?;
     let folder_failures = if a.no_flight_folders {
         0
     } else {
@@ -121,8 +445,7 @@ pub fn run(a: Args) -> CliResult<()> {
             runs.par_iter()
                 .map(|r| match &r.result {
                     Ok((f, s)) => {
-                        let dir = a
-                            .out
+                        let dir = out
                             .join("flights")
                             .join(output::safe_file_stem(&r.case.name));
                         write_flight_folder(&dir, f, s.as_ref()).map_err(|e| {
@@ -142,13 +465,14 @@ pub fn run(a: Args) -> CliResult<()> {
             .inspect(|e| eprintln!("{e}"))
             .count()
     };
-    figures(&a.out, runs, appendix)?;
+    figures(out, runs, appendix)?;
     let total = start.elapsed().as_secs_f64();
     let meta = serde_json::json!({
         "program": "hyflight",
         "version": env!("CARGO_PKG_VERSION"),
         "campaign_sha256": hash,
         "k_cd": k_cd,
+        "variant": if note.is_empty() { "as_stated" } else { "identified" },
         "threads": pool.current_num_threads(),
         "flights": runs.len(),
         "failed": runs.iter().filter(|r| r.result.is_err()).count(),
@@ -160,40 +484,35 @@ pub fn run(a: Args) -> CliResult<()> {
             .unwrap_or(0),
     });
     output::write_text(
-        &a.out.join("metadata.json"),
+        &out.join("metadata.json"),
         &(serde_json::to_string_pretty(&meta)? + "\n"),
     )?;
-    let report = report(runs, appendix, k_cd, &hash, total);
-    output::write_text(&a.out.join("report.md"), &report)?;
+    let report = report(runs, appendix, k_cd, hash, total, note);
+    output::write_text(&out.join("report.md"), &report)?;
 
     let failed: Vec<&CaseRun> = runs.iter().filter(|r| r.result.is_err()).collect();
     for r in &failed {
         if let Err(e) = &r.result {
-            eprintln!("case {} failed: {}", r.case.name, e.chain());
+            eprintln!(
+                "{}: case {} failed: {}",
+                out.display(),
+                r.case.name,
+                e.chain()
+            );
         }
     }
     let app_failed = appendix.iter().filter(|r| r.result.is_err()).count();
     for r in appendix {
         if let Err(e) = &r.result {
-            eprintln!("Appendix A law ({}) failed: {}", law_name(r.law), e.chain());
+            eprintln!(
+                "{}: Appendix A law ({}) failed: {}",
+                out.display(),
+                law_name(r.law),
+                e.chain()
+            );
         }
     }
-    println!(
-        "hyflight paper: {} flights + Appendix A in {:.2} s ({:.2} s flying, {} threads) -> {}",
-        runs.len(),
-        total,
-        flown,
-        pool.current_num_threads(),
-        a.out.display()
-    );
-    print_summary(runs);
-    if !failed.is_empty() || app_failed > 0 || folder_failures > 0 {
-        return Err(CliError::CasesFailed {
-            failed: failed.len() + app_failed + folder_failures,
-            total: runs.len() + appendix.len(),
-        });
-    }
-    Ok(())
+    Ok(failed.len() + app_failed + folder_failures)
 }
 
 /// `trajectory.csv` (the flight samples with the motor's channels, as `hyflight simulate` writes
@@ -597,9 +916,13 @@ fn report(
     k_cd: f64,
     hash: &str,
     seconds: f64,
+    note: &str,
 ) -> String {
     let mut r = String::new();
     let _ = writeln!(r, "# hyflight reproduction of the paper's campaign\n");
+    if !note.is_empty() {
+        let _ = writeln!(r, "{note}");
+    }
     let _ = writeln!(
         r,
         "hyflight {} · campaign sha256 `{}` · drag scale k_CD = {k_cd:.6} · {} flights in {seconds:.1} s.\n",

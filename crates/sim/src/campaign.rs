@@ -19,6 +19,7 @@
 //! The paper §V–VI, Appendix A; docs/model.md §12–13.
 
 use crate::error::{SimError, SimResult};
+use crate::identify::IdentifiedValues;
 use hyflight_flight::cases::{fly_appendix_a, APPENDIX_A_K_CD};
 use hyflight_flight::control::ControlLaw;
 use hyflight_flight::flight::FlightOutcome;
@@ -96,9 +97,70 @@ impl Campaign {
         })
     }
 
+    /// The paper's campaign with the identified values of cases/identify/paper_identified.toml
+    /// (made by `hyflight identify cases/identify/paper.toml`; docs/fidelity.md): the throat
+    /// (φ_in) from Eq. 39, the wax density from the §IV.B aspect ratios, k_CD from Appendix A.
+    pub fn identified() -> SimResult<Campaign> {
+        Self::paper().with_identified(&IdentifiedValues::paper()?)
+    }
+
+    /// This campaign with every value of `values` set in each case (see [`Campaign::with_values`]).
+    pub fn with_identified(&self, values: &IdentifiedValues) -> SimResult<Campaign> {
+        let v: Vec<(&str, f64)> = values
+            .value
+            .iter()
+            .map(|v| (v.path.as_str(), v.value))
+            .collect();
+        self.with_values(&v)
+    }
+
+    /// This campaign with values set by case-file path in every hybrid case: `engine.sizing.phi_in`,
+    /// `engine.sizing.fuel_density` (kg/m³), `engine.regression.a0` (mm/s, the paper's units),
+    /// `engine.separation.coefficient` and `drag.k_cd` (also the Appendix A flights'). Another
+    /// path is an error that names it; values are checked as a case file's are.
+    pub fn with_values(&self, values: &[(&str, f64)]) -> SimResult<Campaign> {
+        let mut c = self.clone();
+        for &(path, v) in values {
+            let bad = |bound: &str| SimError::input(path, format!("{v} is out of range: {bound}"));
+            if !v.is_finite() {
+                return Err(bad("must be finite"));
+            }
+            match path {
+                "engine.sizing.phi_in" if v <= 1.0 => return Err(bad("must be > 1")),
+                "engine.separation.coefficient" if !(v > 0.0 && v < 1.0) => {
+                    return Err(bad("must be in (0, 1)"))
+                }
+                "engine.sizing.fuel_density" | "engine.regression.a0" | "drag.k_cd" if v <= 0.0 => {
+                    return Err(bad("must be > 0"))
+                }
+                _ => {}
+            }
+            for case in &mut c.cases {
+                match path {
+                    "engine.sizing.phi_in" => case.sizing.phi_in = v,
+                    "engine.sizing.fuel_density" => case.sizing.fuel_density_kg_m3 = v,
+                    "engine.regression.a0" => case.sizing.regression.a0_si = v * 1e-3,
+                    "engine.separation.coefficient" => case.models.separation_coefficient = v,
+                    "drag.k_cd" => case.k_cd = v,
+                    _ => {
+                        return Err(SimError::input(
+                            path,
+                            "a campaign sets engine.sizing.phi_in, engine.sizing.fuel_density, \
+                             engine.regression.a0, engine.separation.coefficient or drag.k_cd",
+                        ))
+                    }
+                }
+            }
+            if path == "drag.k_cd" {
+                c.appendix_a_k_cd = v;
+            }
+        }
+        Ok(c)
+    }
+
     /// SHA-256 of the campaign's inputs (every case's settings), hex.
     pub fn sha256(&self) -> String {
-        let text = format!("{:?}", self.cases);
+        let text = format!("{:?} {:?}", self.cases, self.appendix_a_k_cd);
         Sha256::digest(text.as_bytes())
             .iter()
             .map(|b| format!("{b:02x}"))

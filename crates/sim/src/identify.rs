@@ -1297,7 +1297,16 @@ pub struct IdentifiedValue {
     pub standard_error: Option<f64>,
 }
 
+/// The identification of the paper, as `hyflight identify cases/identify/paper.toml` wrote it
+/// (committed; read by [`crate::Campaign::identified`]).
+pub const PAPER_IDENTIFIED: &str = include_str!("../../../cases/identify/paper_identified.toml");
+
 impl IdentifiedValues {
+    /// The paper's identified values ([`PAPER_IDENTIFIED`]).
+    pub fn paper() -> SimResult<IdentifiedValues> {
+        Self::from_toml_str(PAPER_IDENTIFIED)
+    }
+
     pub fn from_toml_str(text: &str) -> SimResult<IdentifiedValues> {
         toml::from_str(text).map_err(|e| SimError::CaseFile {
             path: PathBuf::from("<identified values>"),
