@@ -173,6 +173,9 @@ pub enum Target {
     Quantity(String),
 }
 
+/// Each fact's (value, target number) at a parameter vector; None where its run was not asked.
+type FactValues = Vec<Option<(f64, Option<f64>)>>;
+
 /// A checked parameter.
 #[derive(Debug, Clone)]
 struct Param {
@@ -504,7 +507,7 @@ impl Identification {
     }
 
     /// Value (and target) of every fact whose run is in `only`, at `x`.
-    fn eval_facts(&self, x: &[f64], only: &[usize]) -> SimResult<Vec<Option<(f64, Option<f64>)>>> {
+    fn eval_facts(&self, x: &[f64], only: &[usize]) -> SimResult<FactValues> {
         let runs = self.eval_runs(x, only)?;
         Ok(self
             .facts
@@ -1113,17 +1116,19 @@ fn solve(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
     let n = b.len();
     for k in 0..n {
         let p = (k..n).max_by(|&i, &j| a[i][k].abs().total_cmp(&a[j][k].abs()))?;
-        if !(a[p][k].abs() > 1e-300) {
+        if a[p][k].is_nan() || a[p][k].abs() <= 1e-300 {
             return None;
         }
         a.swap(k, p);
         b.swap(k, p);
-        for i in k + 1..n {
-            let f = a[i][k] / a[k][k];
-            for j in k..n {
-                a[i][j] -= f * a[k][j];
+        let (top, below) = a.split_at_mut(k + 1);
+        let pivot = &top[k];
+        for (i, row) in below.iter_mut().enumerate() {
+            let f = row[k] / pivot[k];
+            for (x, y) in row[k..n].iter_mut().zip(&pivot[k..n]) {
+                *x -= f * y;
             }
-            b[i] -= f * b[k];
+            b[k + 1 + i] -= f * b[k];
         }
     }
     let mut x = vec![0.0; n];
