@@ -72,6 +72,22 @@ fn regress_paper_campaign_deterministic_across_threads() {
     }
     let report = std::fs::read_to_string(one.join("report.md")).unwrap();
     assert!(report.contains("213.8 km") && report.contains("4 flights"));
+    // The identified variant: the same files and columns in identified/, deterministic too, and
+    // not the as-stated numbers (its throat and wax density differ); report.md has both.
+    for f in ["table1.csv", "share.csv", "appendix_a.csv", "report.md"] {
+        let a = std::fs::read(one.join("identified").join(f)).unwrap();
+        if f != "report.md" {
+            assert_eq!(a, std::fs::read(two.join("identified").join(f)).unwrap(), "{f}");
+        }
+    }
+    let ident = std::fs::read_to_string(one.join("identified/table1.csv")).unwrap();
+    assert_eq!(ident.lines().next().unwrap(), header);
+    assert_ne!(ident, table);
+    assert!(
+        report.contains("| quantity | paper | as stated | identified |")
+            && report.contains("engine.sizing.phi_in"),
+        "{report}"
+    );
     std::fs::remove_dir_all(&base).ok();
 }
 
