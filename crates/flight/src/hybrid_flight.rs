@@ -131,6 +131,9 @@ pub struct HybridMetrics {
     /// Deepest ṁ/ṁ_max over the powered steps (the flow the law asked for, also on the last,
     /// shortened step).
     pub throttle_min: f64,
+    /// Deepest oxidizer throttle ṁ_o/ṁ_o,max over the powered steps (what the valve sets; equal
+    /// to `throttle_min` when the O/F is held, deeper when a constant-Sg rocket runs fuel-rich).
+    pub oxidizer_throttle_min: f64,
     /// Oxidizer and fuel left at burn-out, fractions of their loads.
     pub residual_oxidizer_fraction: f64,
     pub residual_fuel_fraction: f64,
@@ -329,7 +332,11 @@ fn metrics(
     let (mut impulse, mut burnt, mut eta_w, mut growth_w) = (0.0, 0.0, 0.0, 0.0);
     let (mut sg_lo, mut sg_hi) = (f64::INFINITY, f64::NEG_INFINITY);
     let (mut of_lo, mut of_hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    let mut ox_throttle = f64::INFINITY;
     for s in log {
+        if s.mdot_o_kg_s > 0.0 {
+            ox_throttle = ox_throttle.min(s.mdot_o_kg_s / sized.mdot_ox_max_kg_s);
+        }
         let dm = s.mdot_kg_s * s.burn_duration_s;
         impulse += s.thrust_n * s.burn_duration_s;
         burnt += dm;
@@ -372,6 +379,7 @@ fn metrics(
         throat_area_growth_final: growth_final,
         throat_area_growth_weighted: if burnt > 0.0 { growth_w / burnt } else { 0.0 },
         throttle_min,
+        oxidizer_throttle_min: or_zero(ox_throttle),
         residual_oxidizer_fraction: ox_left,
         residual_fuel_fraction: fuel_left,
         constant_swirl,
