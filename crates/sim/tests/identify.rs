@@ -333,9 +333,13 @@ fn identified_campaign_uses_the_stored_values() {
 /// key known).
 #[test]
 fn paper_fit_files_load() {
-    for f in ["paper.toml", "paper_separation.toml"] {
+    for f in [
+        "paper.toml",
+        "paper_separation.toml",
+        "example_a0_from_burn_time.toml",
+    ] {
         let id = Identification::load(root().join("cases/identify").join(f))
             .unwrap_or_else(|e| panic!("{f}: {}", e.chain()));
-        assert!(id.name().starts_with("paper"));
+        assert!(!id.name().is_empty());
     }
 }
