@@ -200,6 +200,26 @@ fn side_by_side(stated: &CampaignResult, ident: &CampaignResult, v: &IdentifiedV
         v.command,
         v.date_utc
     );
+    if let Ok(alt) = IdentifiedValues::paper_separation() {
+        if let Some(c) = alt
+            .value
+            .iter()
+            .find(|x| x.path == "engine.separation.coefficient")
+        {
+            let _ = writeln!(
+                r,
+                "Eq. 39's level is fitted by the throat. The other reading, the separation \
+                 constant of Eq. 33 (`{}`, {}): C = {:.3}{} instead of 2/3 with φ_in = 2 fits \
+                 Eq. 39 as well but leaves the Isp, the apogees and the throat growth where the \
+                 as-stated campaign has them (docs/fidelity.md §2); it is not flown here.\n",
+                alt.command,
+                alt.date_utc,
+                c.value,
+                c.standard_error
+                    .map_or(String::new(), |e| format!(" ± {e:.3}"))
+            );
+        }
+    }
     let _ = writeln!(r, "| quantity | paper | as stated | identified |");
     let _ = writeln!(r, "|---|---|---|---|");
     let mut row = |what: &str, paper: &str, cell: Cell| {

@@ -77,7 +77,11 @@ fn regress_paper_campaign_deterministic_across_threads() {
     for f in ["table1.csv", "share.csv", "appendix_a.csv", "report.md"] {
         let a = std::fs::read(one.join("identified").join(f)).unwrap();
         if f != "report.md" {
-            assert_eq!(a, std::fs::read(two.join("identified").join(f)).unwrap(), "{f}");
+            assert_eq!(
+                a,
+                std::fs::read(two.join("identified").join(f)).unwrap(),
+                "{f}"
+            );
         }
     }
     let ident = std::fs::read_to_string(one.join("identified/table1.csv")).unwrap();

@@ -1306,7 +1306,17 @@ pub struct IdentifiedValue {
 /// (committed; read by [`crate::Campaign::identified`]).
 pub const PAPER_IDENTIFIED: &str = include_str!("../../../cases/identify/paper_identified.toml");
 
+/// The alternative identification (cases/identify/paper_separation.toml: the separation constant
+/// C of Eq. 33 instead of φ_in), stored the same way; reported, not flown by the campaign.
+pub const PAPER_SEPARATION_IDENTIFIED: &str =
+    include_str!("../../../cases/identify/paper_separation_identified.toml");
+
 impl IdentifiedValues {
+    /// The alternative reading of Eq. 39 ([`PAPER_SEPARATION_IDENTIFIED`]).
+    pub fn paper_separation() -> SimResult<IdentifiedValues> {
+        Self::from_toml_str(PAPER_SEPARATION_IDENTIFIED)
+    }
+
     /// The paper's identified values ([`PAPER_IDENTIFIED`]).
     pub fn paper() -> SimResult<IdentifiedValues> {
         Self::from_toml_str(PAPER_IDENTIFIED)

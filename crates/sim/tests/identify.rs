@@ -310,6 +310,13 @@ fn identified_campaign_uses_the_stored_values() {
     // The identification's own claims (docs/fidelity.md): a wider throat, a lighter wax.
     assert!(phi > 1.5 && phi < 1.95, "{phi}");
     assert!(rho > 700.0 && rho < 820.0, "{rho}");
+    // The alternative reading is stored too: a larger separation constant than Kalt & Badal's.
+    let alt = IdentifiedValues::paper_separation().unwrap();
+    let sep = alt.get("engine.separation.coefficient").unwrap();
+    assert!(sep > 2.0 / 3.0 && sep < 1.0, "{sep}");
+    // The wax density does not see the throat or C: the same value from both fits.
+    let rho_alt = alt.get("engine.sizing.fuel_density").unwrap();
+    assert!((rho_alt - rho).abs() < 1e-6 * rho, "{rho_alt} vs {rho}");
     let c = Campaign::identified().unwrap();
     assert_eq!(c.cases.len(), 36);
     assert!(c
