@@ -350,3 +350,49 @@ fn paper_fit_files_load() {
         assert!(!id.name().is_empty());
     }
 }
+
+/// `engine.separation.coefficient` C: where the rocket flies at ṁ_min, its nozzle sits on the
+/// criterion p_e/p_a = C (p_c/p_a)^(−0.2) with *that* C (the exact rewrite of
+/// crates/flight/src/hybrid.rs), and a larger C raises ṁ_min.
+#[test]
+fn separation_coefficient_sets_the_flown_min_flow_limit() {
+    use hyflight_flight::control::ControlBranch;
+    let d = tmpdir("sep");
+    let c = 0.8;
+    let base = Scenario::from_toml_str(HYBRID_2100, &d).unwrap();
+    let f = base
+        .with_values(&[("engine.separation.coefficient", c)])
+        .unwrap()
+        .fly()
+        .unwrap();
+    let h = f.hybrid().unwrap();
+    let dt = h.case.config.dt_s;
+    let mut checked = 0;
+    for s in &h.outcome.record.samples {
+        let (Some(m), Some(r)) = (&s.engine, s.min_throttle_ratio) else {
+            continue;
+        };
+        let at_min = matches!(
+            s.control_branch,
+            ControlBranch::BelowSurface | ControlBranch::SurfaceBelowMin
+        );
+        if !at_min || r >= 1.0 || m.burn_duration_s < dt || m.ambient_pressure_pa <= 0.0 {
+            continue;
+        }
+        let pa = m.ambient_pressure_pa;
+        let limit = c * (m.pc_pa / pa).powf(-0.2);
+        assert!(
+            ((m.pe_pa / pa) / limit - 1.0).abs() < 1e-6,
+            "t = {} s: p_e/p_a = {}, C (p_c/p_a)^-0.2 = {limit}",
+            s.t_s,
+            m.pe_pa / pa
+        );
+        checked += 1;
+    }
+    assert!(checked > 10, "only {checked} steps at ṁ_min");
+    let (model_c, _) = hyflight_sim::identify::min_flow_slopes(&f).unwrap();
+    let (model_kb, _) = hyflight_sim::identify::min_flow_slopes(&base.fly().unwrap()).unwrap();
+    // ṁ_min ∝ C^(1/1.2) at a given p_a: (0.8 / (2/3))^(1/1.2) = 1.164.
+    let ratio = model_c / model_kb;
+    assert!(ratio > 1.10 && ratio < 1.23, "{ratio}");
+}
