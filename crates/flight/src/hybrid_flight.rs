@@ -131,6 +131,9 @@ pub struct HybridMetrics {
     /// Deepest ṁ/ṁ_max over the powered steps (the flow the law asked for, also on the last,
     /// shortened step).
     pub throttle_min: f64,
+    /// Deepest oxidizer throttle ṁ_o/ṁ_o,max over the powered steps (what the valve sets; equal
+    /// to `throttle_min` when the O/F is held, deeper when a constant-Sg rocket runs fuel-rich).
+    pub oxidizer_throttle_min: f64,
     /// Oxidizer and fuel left at burn-out, fractions of their loads.
     pub residual_oxidizer_fraction: f64,
     pub residual_fuel_fraction: f64,
@@ -186,7 +189,8 @@ pub fn fly_hybrid(case: &HybridCase, system: &RocketSystem) -> FlightResult<Hybr
     let atmosphere = StandardAtmosphere::new();
     let fly_with = |swirl: SwirlMode| -> FlightResult<(FlightOutcome<MotorSample>, HybridEngine)> {
         let motor = motor_from_sizing(&sized, system.clone(), swirl, &case.models)?;
-        let mut engine = HybridEngine::new(motor);
+        let mut engine = HybridEngine::new(motor)
+            .with_separation_coefficient(case.models.separation_coefficient)?;
         // The metrics are computed from the record's motor channels: always recorded.
         let config = FlightConfig {
             record: true,
@@ -319,7 +323,11 @@ fn metrics(
     let (mut impulse, mut burnt, mut eta_w, mut growth_w) = (0.0, 0.0, 0.0, 0.0);
     let (mut sg_lo, mut sg_hi) = (f64::INFINITY, f64::NEG_INFINITY);
     let (mut of_lo, mut of_hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    let mut ox_throttle = f64::INFINITY;
     for s in log {
+        if s.mdot_o_kg_s > 0.0 {
+            ox_throttle = ox_throttle.min(s.mdot_o_kg_s / sized.mdot_ox_max_kg_s);
+        }
         let dm = s.mdot_kg_s * s.burn_duration_s;
         impulse += s.thrust_n * s.burn_duration_s;
         burnt += dm;
@@ -362,6 +370,7 @@ fn metrics(
         throat_area_growth_final: growth_final,
         throat_area_growth_weighted: if burnt > 0.0 { growth_w / burnt } else { 0.0 },
         throttle_min,
+        oxidizer_throttle_min: or_zero(ox_throttle),
         residual_oxidizer_fraction: ox_left,
         residual_fuel_fraction: fuel_left,
         constant_swirl,
