@@ -51,7 +51,7 @@ pub fn stoichiometric_of(fuel: &Species, oxidizer: &Species) -> Result<f64, Ther
     let vf = valence_per_kg(fuel)?;
     let vo = valence_per_kg(oxidizer)?;
     let of = -vf / vo;
-    if !(of.is_finite() && of > 0.0) {
+    if !(vf > 0.0 && vo < 0.0 && of.is_finite()) {
         return Err(ThermoError::OutOfRange {
             field: "stoichiometric O/F",
             value: of,
