@@ -67,41 +67,147 @@ pub struct VehicleSpec {
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum EngineSpec {
     /// Constant specific impulse with a throttle range (the paper's Appendix A).
-    ConstantIsp {
-        isp: Quantity,
-        /// Full flow; or give `liftoff_acceleration`.
-        #[serde(default)]
-        max_flow: Option<Quantity>,
-        /// Net upward acceleration at lift-off at full flow: ṁ_max = m0 (a0 + g0)/(Isp g0).
-        #[serde(default)]
-        liftoff_acceleration: Option<Quantity>,
-        #[serde(default)]
-        min_flow: MinFlowSpec,
-    },
+    ConstantIsp(ConstantIspSpec),
     /// A RASP `.eng` thrust curve (path relative to the case file); not throttleable.
-    EngFile { path: PathBuf },
+    EngFile(EngFileSpec),
     /// The paper's hybrid rocket, sized from its gross mass and gross O/F (MODEL.md §7) and
     /// flown coupled with its motor (§11).
     Hybrid(Box<HybridSpec>),
 }
 
-/// `[engine.min_flow]`: ṁ_min / ṁ_max.
+/// `[engine]` with `type = "constant_isp"`.
 #[derive(Debug, Clone, Deserialize)]
-#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
-pub enum MinFlowSpec {
-    /// A constant ratio in [0, 1].
-    Ratio { ratio: f64 },
-    /// intercept + slope_per_km · x[km] below `ceiling`, 0 above (Eq. 39).
-    LinearAltitude {
-        intercept: f64,
-        slope_per_km: f64,
-        ceiling: Quantity,
-    },
+#[serde(deny_unknown_fields)]
+pub struct ConstantIspSpec {
+    /// The tag (consumed by [`EngineSpec`]; seen only when a parse error is worded).
+    #[serde(rename = "type", default)]
+    #[allow(dead_code)]
+    pub kind: Option<String>,
+    pub isp: Quantity,
+    /// Full flow; or give `liftoff_acceleration`.
+    #[serde(default)]
+    pub max_flow: Option<Quantity>,
+    /// Net upward acceleration at lift-off at full flow: ṁ_max = m0 (a0 + g0)/(Isp g0).
+    #[serde(default)]
+    pub liftoff_acceleration: Option<Quantity>,
+    #[serde(default)]
+    pub min_flow: MinFlowSpec,
+}
+
+/// `[engine]` with `type = "eng_file"`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EngFileSpec {
+    /// The tag (consumed by [`EngineSpec`]; seen only when a parse error is worded).
+    #[serde(rename = "type", default)]
+    #[allow(dead_code)]
+    pub kind: Option<String>,
+    pub path: PathBuf,
+}
+
+/// `[engine.min_flow]`: ṁ_min / ṁ_max, by `type`: `"ratio"` (a constant `ratio` in [0, 1]) or
+/// `"linear_altitude"` (`intercept + slope_per_km · x[km]` below `ceiling`, 0 above: Eq. 39). A
+/// plain table (not a tagged enum) so that a type error names its key and line.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MinFlowSpec {
+    #[serde(rename = "type")]
+    pub kind: String,
+    #[serde(default)]
+    pub ratio: Option<f64>,
+    #[serde(default)]
+    pub intercept: Option<f64>,
+    #[serde(default)]
+    pub slope_per_km: Option<f64>,
+    #[serde(default)]
+    pub ceiling: Option<Quantity>,
 }
 
 impl Default for MinFlowSpec {
     fn default() -> Self {
-        MinFlowSpec::Ratio { ratio: 0.0 }
+        MinFlowSpec {
+            kind: "ratio".into(),
+            ratio: Some(0.0),
+            intercept: None,
+            slope_per_km: None,
+            ceiling: None,
+        }
+    }
+}
+
+impl MinFlowSpec {
+    /// The checked ṁ_min model.
+    fn build(&self) -> SimResult<MinFlow> {
+        let need = |key: &str, v: Option<f64>| {
+            v.ok_or_else(|| {
+                SimError::input(
+                    format!("engine.min_flow.{key}"),
+                    format!("is required with type = \"{}\"", self.kind),
+                )
+            })
+        };
+        let extra = |keys: &[(&str, bool)]| -> SimResult<()> {
+            for (k, given) in keys {
+                if *given {
+                    return Err(SimError::input(
+                        format!("engine.min_flow.{k}"),
+                        format!("is not a key of type = \"{}\"", self.kind),
+                    ));
+                }
+            }
+            Ok(())
+        };
+        match self.kind.as_str() {
+            "ratio" => {
+                extra(&[
+                    ("intercept", self.intercept.is_some()),
+                    ("slope_per_km", self.slope_per_km.is_some()),
+                    ("ceiling", self.ceiling.is_some()),
+                ])?;
+                let r = check(
+                    "engine.min_flow.ratio",
+                    need("ratio", self.ratio)?,
+                    "",
+                    |v| (0.0..=1.0).contains(&v),
+                    "must be in [0, 1]",
+                )?;
+                Ok(MinFlow::Ratio(r))
+            }
+            "linear_altitude" => {
+                extra(&[("ratio", self.ratio.is_some())])?;
+                let ceiling = self.ceiling.as_ref().ok_or_else(|| {
+                    SimError::input(
+                        "engine.min_flow.ceiling",
+                        "is required with type = \"linear_altitude\"",
+                    )
+                })?;
+                Ok(MinFlow::LinearInAltitude {
+                    intercept: check(
+                        "engine.min_flow.intercept",
+                        need("intercept", self.intercept)?,
+                        "",
+                        |v| (0.0..=1.0).contains(&v),
+                        "must be in [0, 1] (a ratio of flows at sea level)",
+                    )?,
+                    slope_per_km: check(
+                        "engine.min_flow.slope_per_km",
+                        need("slope_per_km", self.slope_per_km)?,
+                        "1/km",
+                        |v| v <= 0.0,
+                        "must be <= 0 (the separation limit falls with altitude)",
+                    )?,
+                    ceiling_m: positive(
+                        "engine.min_flow.ceiling",
+                        ceiling.si("engine.min_flow.ceiling", Dim::Length)?,
+                        "m",
+                    )?,
+                })
+            }
+            other => Err(SimError::input(
+                "engine.min_flow.type",
+                format!("'{other}' is not one of \"ratio\", \"linear_altitude\""),
+            )),
+        }
     }
 }
 
@@ -110,7 +216,7 @@ impl Default for MinFlowSpec {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct HybridSpec {
-    /// The tag `type = "hybrid"` (consumed by [`EngineSpec`]; seen only by [`HybridCaseFile`]).
+    /// The tag `type = "hybrid"` (consumed by [`EngineSpec`]; seen only when a parse error is worded).
     #[serde(rename = "type", default)]
     #[allow(dead_code)]
     pub kind: Option<String>,
@@ -334,19 +440,20 @@ pub struct Case {
     pub config: FlightConfig,
 }
 
-/// A case file with a hybrid `[engine]` read as a plain table rather than through the tagged
-/// [`EngineSpec`]: serde's tagged enums lose the key and line of a type error (`of = "x"` would
-/// only point at `[engine]`), this reading keeps them. Used only to word a parse error.
+/// A case file with its `[engine]` read as one engine type's plain table rather than through
+/// the tagged [`EngineSpec`]: serde's tagged enums lose the key and line of a type error
+/// (`of = "x"` would only point at `[engine]`), this reading keeps them. Used only to word a
+/// parse error.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 #[allow(dead_code)]
-struct HybridCaseFile {
+struct TypedCaseFile<E> {
     name: String,
     #[serde(default)]
     description: Option<String>,
     #[serde(default)]
     vehicle: Option<VehicleSpec>,
-    engine: HybridSpec,
+    engine: E,
     #[serde(default)]
     drag: DragSpec,
     #[serde(default)]
@@ -357,20 +464,20 @@ struct HybridCaseFile {
     simulation: SimulationSpec,
 }
 
-/// The parse error of a case file, worded by the hybrid reading when `[engine]` is a hybrid.
+/// The parse error of a case file, worded by its engine type's own reading where there is one.
 fn parse_error(text: &str, e: toml::de::Error) -> String {
-    let is_hybrid = toml::from_str::<toml::Table>(text).ok().is_some_and(|t| {
+    let kind = toml::from_str::<toml::Table>(text).ok().and_then(|t| {
         t.get("engine")
             .and_then(|e| e.get("type"))
-            .and_then(|v| v.as_str())
-            == Some("hybrid")
+            .and_then(|v| v.as_str().map(str::to_string))
     });
-    if is_hybrid {
-        if let Err(h) = toml::from_str::<HybridCaseFile>(text) {
-            return h.to_string();
-        }
-    }
-    e.to_string()
+    let typed = match kind.as_deref() {
+        Some("hybrid") => toml::from_str::<TypedCaseFile<HybridSpec>>(text).err(),
+        Some("constant_isp") => toml::from_str::<TypedCaseFile<ConstantIspSpec>>(text).err(),
+        Some("eng_file") => toml::from_str::<TypedCaseFile<EngFileSpec>>(text).err(),
+        _ => None,
+    };
+    typed.unwrap_or(e).to_string()
 }
 
 /// Parse a case file's text (`label` names it in errors: its path or `<case>`).
@@ -404,74 +511,60 @@ pub fn build_case(file: CaseFile, base_dir: &Path) -> SimResult<Case> {
     };
     let (vehicle, engine) = match &file.engine {
         EngineSpec::Hybrid(h) => hybrid_vehicle(&file, h, table, config)?,
-        EngineSpec::ConstantIsp {
+        EngineSpec::ConstantIsp(ConstantIspSpec {
             isp,
             max_flow,
             liftoff_acceleration,
             min_flow,
-        } => {
+            ..
+        }) => {
             let (vehicle, m_final) = plain_vehicle(&file, table)?;
             let m0 = vehicle.liftoff_mass_kg;
             let isp = positive("engine.isp", isp.si("engine.isp", Dim::Time)?, "s")?;
-            let mdot_max =
-                match (max_flow, liftoff_acceleration) {
-                    (Some(q), None) => positive(
-                        "engine.max_flow",
-                        q.si("engine.max_flow", Dim::MassFlow)?,
-                        "kg/s",
-                    )?,
-                    (None, Some(q)) => {
-                        let a0 = q.si("engine.liftoff_acceleration", Dim::Acceleration)?;
-                        if !(a0.is_finite() && a0 > 0.0) {
-                            return Err(SimError::input(
-                                "engine.liftoff_acceleration",
-                                format!(
+            let mdot_max = match (max_flow, liftoff_acceleration) {
+                (Some(q), None) => positive(
+                    "engine.max_flow",
+                    q.si("engine.max_flow", Dim::MassFlow)?,
+                    "kg/s",
+                )?,
+                (None, Some(q)) => {
+                    let a0 = q.si("engine.liftoff_acceleration", Dim::Acceleration)?;
+                    if !(a0.is_finite() && a0 > 0.0) {
+                        return Err(SimError::input(
+                            "engine.liftoff_acceleration",
+                            format!(
                                 "{a0} m/s2 is out of range: must be > 0 (the rocket must lift off)"
                             ),
-                            ));
-                        }
-                        ConstantIspEngine::max_flow_for_liftoff_acceleration(m0, a0, isp)
+                        ));
                     }
-                    _ => return Err(SimError::input(
+                    let mdot = ConstantIspEngine::max_flow_for_liftoff_acceleration(m0, a0, isp);
+                    check(
+                        "engine.isp",
+                        isp,
+                        "s",
+                        |_| mdot.is_finite() && mdot > 0.0,
+                        &format!(
+                            "with engine.liftoff_acceleration = {a0} m/s2 it needs a full \
+                                 flow of {mdot:e} kg/s, which must be finite"
+                        ),
+                    )?;
+                    mdot
+                }
+                _ => {
+                    return Err(SimError::input(
                         "engine",
                         "constant_isp needs exactly one of `max_flow` and `liftoff_acceleration`",
-                    )),
-                };
+                    ))
+                }
+            };
             let mf = m_final.ok_or_else(|| {
                 SimError::input("vehicle.final_mass", "required with a constant_isp engine")
             })?;
-            let min = match min_flow {
-                MinFlowSpec::Ratio { ratio } => MinFlow::Ratio(*ratio),
-                MinFlowSpec::LinearAltitude {
-                    intercept,
-                    slope_per_km,
-                    ceiling,
-                } => MinFlow::LinearInAltitude {
-                    intercept: check(
-                        "engine.min_flow.intercept",
-                        *intercept,
-                        "",
-                        |v| (0.0..=1.0).contains(&v),
-                        "must be in [0, 1] (a ratio of flows at sea level)",
-                    )?,
-                    slope_per_km: check(
-                        "engine.min_flow.slope_per_km",
-                        *slope_per_km,
-                        "1/km",
-                        |v| v <= 0.0,
-                        "must be <= 0 (the separation limit falls with altitude)",
-                    )?,
-                    ceiling_m: positive(
-                        "engine.min_flow.ceiling",
-                        ceiling.si("engine.min_flow.ceiling", Dim::Length)?,
-                        "m",
-                    )?,
-                },
-            };
+            let min = min_flow.build()?;
             let engine = ConstantIspEngine::new(isp, mdot_max, min, m0 - mf)?;
             (vehicle, CaseEngine::ConstantIsp(engine))
         }
-        EngineSpec::EngFile { path } => {
+        EngineSpec::EngFile(EngFileSpec { path, .. }) => {
             let (vehicle, m_final) = plain_vehicle(&file, table)?;
             let m0 = vehicle.liftoff_mass_kg;
             let p = base_dir.join(path);
@@ -580,7 +673,15 @@ fn plain_vehicle(file: &CaseFile, table: CdTable) -> SimResult<(Vehicle, Option<
                 d.si("vehicle.diameter", Dim::Length)?,
                 "m",
             )?;
-            std::f64::consts::PI * 0.25 * d * d
+            let area = std::f64::consts::PI * 0.25 * d * d;
+            check(
+                "vehicle.diameter",
+                d,
+                "m",
+                |_| area.is_finite() && area > 0.0,
+                &format!("its reference area π d²/4 = {area:e} m2 must be finite and > 0"),
+            )?;
+            area
         }
         (None, Some(a)) => positive(
             "vehicle.reference_area",
