@@ -1,0 +1,877 @@
+//! `hyflight._hyflight`: the extension module under the Python package `hyflight` — thin PyO3
+//! bindings over the simulation library (`hyflight-sim`) and the thermochemistry
+//! (`hyflight-thermo`). The Python layer (`hyflight/__init__.py`) turns what these functions
+//! return into dicts, numpy arrays and data frames; nothing here loops per flight step in Python.
+//!
+//! Long calls run on a worker thread with the GIL released; the calling thread waits in short
+//! slices and checks for signals between them, so Ctrl-C raises `KeyboardInterrupt` at once
+//! ([`run_interruptible`]). A batch of rocket cases stops its remaining rows; a flight or a
+//! campaign cannot be stopped inside the library, so it finishes on its worker thread and its
+//! result is dropped.
+//!
+//! Errors: `InputError` (a `ValueError`) for what the user gave, `SolveError` for a model that
+//! did not converge or a state that went non-finite; the message is the command line's
+//! (`hyflight_sim::error_chain`). A panic in the library becomes a `RuntimeError`, never an abort.
+
+use hyflight_sim::campaign::Campaign;
+use hyflight_sim::trajectory::ColumnData;
+use hyflight_sim::units::{parse_quantity, Dim};
+use hyflight_sim::{error_chain, Flight, Scenario, SimError};
+use hyflight_thermo::{
+    Database, Exit, Flow, Products, Reactant, RocketSolution, RocketSystem, ThermoError,
+    Transport,
+};
+use pyo3::create_exception;
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyBytes, PyDict, PyList};
+use rayon::prelude::*;
+use std::collections::HashMap;
+use std::panic::AssertUnwindSafe;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::RecvTimeoutError;
+use std::sync::{Arc, Mutex, OnceLock};
+use std::time::Duration;
+
+create_exception!(
+    hyflight,
+    InputError,
+    PyValueError,
+    "An input hyflight cannot use: a value out of range, an unknown species, a case file that \
+     does not match the schema, a missing file. The message names the field, the value and the \
+     bound, as the command line prints it."
+);
+create_exception!(
+    hyflight,
+    SolveError,
+    PyRuntimeError,
+    "A model that failed on valid input: an equilibrium or a motor iteration that did not \
+     converge, a flight state that went non-finite, no apogee within the simulated time."
+);
+
+// ---------------------------------------------------------------------------------------------
+// Errors
+
+/// Does this thermochemistry error come from the user's input (else: a solver failure)?
+fn thermo_is_input(e: &ThermoError) -> bool {
+    !matches!(e, ThermoError::NotConverged { .. })
+}
+
+/// Does this error (and its cause) come from the user's input?
+fn is_input(e: &SimError) -> bool {
+    use hyflight_flight::FlightError as F;
+    use hyflight_motor::MotorError as M;
+    match e {
+        SimError::Thermo(t) => thermo_is_input(t),
+        // Solver failures are listed; any other motor or flight error is about the input
+        // (ranges, tables, designs that cannot fly), including variants added later.
+        SimError::Motor(m) => match m {
+            M::Thermo { source, .. } => thermo_is_input(source),
+            M::NotConverged { .. } | M::NoSolution { .. } => false,
+            _ => true,
+        },
+        SimError::Flight(f) => !matches!(
+            f,
+            F::AltitudeOutOfRange { .. }
+                | F::NoApogee { .. }
+                | F::NonFinite { .. }
+                | F::Engine { .. }
+                | F::Calibration { .. }
+        ),
+        SimError::InFile { source, .. } => is_input(source),
+        SimError::Io { .. }
+        | SimError::Csv { .. }
+        | SimError::CaseFile { .. }
+        | SimError::Input { .. } => true,
+        SimError::Json(_) | SimError::NonFinite { .. } => false,
+        #[allow(unreachable_patterns)]
+        _ => false,
+    }
+}
+
+/// The Python exception of a library error, with the command line's message.
+fn sim_err(e: SimError) -> PyErr {
+    let msg = error_chain(&e);
+    if is_input(&e) {
+        InputError::new_err(msg)
+    } else {
+        SolveError::new_err(msg)
+    }
+}
+
+fn thermo_err(e: ThermoError) -> PyErr {
+    sim_err(SimError::Thermo(e))
+}
+
+fn input_err(field: &str, message: impl Into<String>) -> PyErr {
+    sim_err(SimError::input(field, message))
+}
+
+fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
+    if let Some(s) = p.downcast_ref::<&str>() {
+        s.to_string()
+    } else if let Some(s) = p.downcast_ref::<String>() {
+        s.clone()
+    } else {
+        "a panic without a message".into()
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Long calls: GIL released, Ctrl-C honoured
+
+/// Run `f` on a worker thread with the GIL released. The caller waits in slices of 50 ms and
+/// checks for signals between them: on Ctrl-C `cancel` (if any) is raised, the worker is waited
+/// for when it can stop early (`cancel` given), and `KeyboardInterrupt` is raised; without a
+/// `cancel` flag the worker finishes on its own and its result is dropped.
+fn run_interruptible<T: Send + 'static>(
+    py: Python<'_>,
+    cancel: Option<Arc<AtomicBool>>,
+    f: impl FnOnce() -> T + Send + 'static,
+) -> PyResult<T> {
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::Builder::new()
+        .name("hyflight-worker".into())
+        .spawn(move || {
+            let r = std::panic::catch_unwind(AssertUnwindSafe(f));
+            let _ = tx.send(r);
+        })
+        .map_err(|e| PyRuntimeError::new_err(format!("cannot start a worker thread: {e}")))?;
+    // A Receiver is not Sync; the mutex lets the GIL-free closure borrow it.
+    let rx = Mutex::new(rx);
+    let recv = |timeout: Option<Duration>| {
+        let rx = rx.lock().unwrap_or_else(|p| p.into_inner());
+        match timeout {
+            Some(t) => rx.recv_timeout(t),
+            None => rx.recv().map_err(|_| RecvTimeoutError::Disconnected),
+        }
+    };
+    loop {
+        let got = py.allow_threads(|| recv(Some(Duration::from_millis(50))));
+        match got {
+            Ok(Ok(v)) => return Ok(v),
+            Ok(Err(p)) => {
+                return Err(PyRuntimeError::new_err(format!(
+                    "hyflight internal error (please report it): {}",
+                    panic_message(&*p)
+                )))
+            }
+            Err(RecvTimeoutError::Timeout) => {
+                if let Err(e) = py.check_signals() {
+                    if let Some(c) = &cancel {
+                        c.store(true, Ordering::Relaxed);
+                        let _ = py.allow_threads(|| recv(None));
+                    }
+                    return Err(e);
+                }
+            }
+            Err(RecvTimeoutError::Disconnected) => {
+                return Err(PyRuntimeError::new_err(
+                    "hyflight internal error: the worker thread ended without a result",
+                ))
+            }
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Scenario and Flight
+
+/// A case ready to fly (low-level; the Python class `hyflight.Scenario` wraps it).
+#[pyclass(module = "hyflight._hyflight", name = "_Scenario", frozen)]
+struct PyScenario {
+    inner: Arc<Scenario>,
+}
+
+#[pymethods]
+impl PyScenario {
+    /// Read and check the case file at `path`.
+    #[staticmethod]
+    fn load(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
+        let s = py
+            .allow_threads(|| Scenario::load(&path))
+            .map_err(sim_err)?;
+        Ok(PyScenario { inner: Arc::new(s) })
+    }
+
+    /// A case from its TOML text; relative paths in it start at `base_dir`.
+    #[staticmethod]
+    fn from_toml(text: &str, base_dir: PathBuf) -> PyResult<Self> {
+        let s = Scenario::from_toml_str(text, &base_dir).map_err(sim_err)?;
+        Ok(PyScenario { inner: Arc::new(s) })
+    }
+
+    /// A case from a JSON text of its table (the Python layer serializes a dict).
+    #[staticmethod]
+    fn from_json(text: &str, base_dir: PathBuf) -> PyResult<Self> {
+        let v: serde_json::Value = serde_json::from_str(text)
+            .map_err(|e| input_err("case", format!("is not a table of TOML values: {e}")))?;
+        let table = match json_to_toml("", &v)? {
+            toml::Value::Table(t) => t,
+            _ => return Err(input_err("case", "must be a dict (a TOML table)")),
+        };
+        let s = Scenario::from_table(&table, &base_dir).map_err(sim_err)?;
+        Ok(PyScenario { inner: Arc::new(s) })
+    }
+
+    /// The same case with numeric values set by TOML path.
+    fn with_values(&self, values: Vec<(String, f64)>) -> PyResult<Self> {
+        let v: Vec<(&str, f64)> = values.iter().map(|(k, x)| (k.as_str(), *x)).collect();
+        let s = self.inner.with_values(&v).map_err(sim_err)?;
+        Ok(PyScenario { inner: Arc::new(s) })
+    }
+
+    #[getter]
+    fn name(&self) -> String {
+        self.inner.name().to_string()
+    }
+
+    #[getter]
+    fn path(&self) -> Option<PathBuf> {
+        self.inner.path().map(PathBuf::from)
+    }
+
+    #[getter]
+    fn toml(&self) -> String {
+        self.inner.toml().to_string()
+    }
+
+    #[getter]
+    fn sha256(&self) -> String {
+        self.inner.sha256()
+    }
+
+    #[getter]
+    fn engine(&self) -> &'static str {
+        self.inner.case().engine.kind()
+    }
+
+    /// Drag coefficient of the vehicle at each Mach number: k_CD · C_D(M) of the case's table
+    /// (the natural spline hyflight flies, constant outside the table).
+    fn drag_coefficient(&self, mach: Vec<f64>) -> PyResult<Vec<f64>> {
+        let d = &self.inner.case().vehicle.drag;
+        mach.iter()
+            .map(|&m| {
+                if m.is_finite() && m >= 0.0 {
+                    Ok(d.k_cd() * d.table().cd_only(m))
+                } else {
+                    Err(input_err("mach", format!("{m} is out of range: must be finite and >= 0")))
+                }
+            })
+            .collect()
+    }
+
+    /// Drag reference area, m².
+    #[getter]
+    fn reference_area_m2(&self) -> f64 {
+        self.inner.case().vehicle.drag.reference_area_m2()
+    }
+
+    /// Lift-off mass, kg.
+    #[getter]
+    fn liftoff_mass_kg(&self) -> f64 {
+        self.inner.case().vehicle.liftoff_mass_kg
+    }
+
+    /// Fly the case (GIL released; Ctrl-C raises KeyboardInterrupt).
+    fn fly(&self, py: Python<'_>) -> PyResult<PyFlight> {
+        let s = Arc::clone(&self.inner);
+        let (flight, summary) = run_interruptible(py, None, move || {
+            s.fly().map(|f| {
+                let mut j = f.summary_json(s.case());
+                j["metadata"] = serde_json::json!({
+                    "hyflight_version": env!("CARGO_PKG_VERSION"),
+                    "case_file": s.path().map(|p| p.display().to_string()),
+                    "case_sha256": s.sha256(),
+                    "unix_time_s": std::time::SystemTime::now()
+                        .duration_since(std::time::UNIX_EPOCH)
+                        .map(|d| d.as_secs())
+                        .unwrap_or(0),
+                    "interface": "python",
+                });
+                j["compare"] = serde_json::Value::Null;
+                (f, j)
+            })
+        })?
+        .map_err(sim_err)?;
+        Ok(PyFlight {
+            inner: Arc::new(flight),
+            summary: summary.to_string(),
+        })
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Scenario(name={:?}, engine={:?}, path={:?})",
+            self.inner.name(),
+            self.inner.case().engine.kind(),
+            self.inner.path()
+        )
+    }
+}
+
+/// JSON (from a Python dict) to TOML; `null` has no TOML value and is refused with its path.
+fn json_to_toml(path: &str, v: &serde_json::Value) -> PyResult<toml::Value> {
+    use serde_json::Value as J;
+    Ok(match v {
+        J::Null => {
+            return Err(input_err(
+                if path.is_empty() { "case" } else { path },
+                "None has no TOML value (leave the key out)",
+            ))
+        }
+        J::Bool(b) => toml::Value::Boolean(*b),
+        J::Number(n) => match n.as_i64() {
+            Some(i) => toml::Value::Integer(i),
+            None => toml::Value::Float(n.as_f64().unwrap_or(f64::NAN)),
+        },
+        J::String(s) => toml::Value::String(s.clone()),
+        J::Array(a) => toml::Value::Array(
+            a.iter()
+                .enumerate()
+                .map(|(i, x)| json_to_toml(&format!("{path}[{i}]"), x))
+                .collect::<PyResult<_>>()?,
+        ),
+        J::Object(o) => {
+            let mut t = toml::Table::new();
+            for (k, x) in o {
+                let p = if path.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{path}.{k}")
+                };
+                t.insert(k.clone(), json_to_toml(&p, x)?);
+            }
+            toml::Value::Table(t)
+        }
+    })
+}
+
+/// A flown case (low-level; `hyflight.Flight` wraps it).
+#[pyclass(module = "hyflight._hyflight", name = "_Flight", frozen)]
+struct PyFlight {
+    inner: Arc<Flight>,
+    summary: String,
+}
+
+#[pymethods]
+impl PyFlight {
+    /// summary.json of the flight, as JSON text.
+    fn summary_json(&self) -> String {
+        self.summary.clone()
+    }
+
+    #[getter]
+    fn name(&self) -> String {
+        self.inner.name.clone()
+    }
+
+    #[getter]
+    fn warnings(&self) -> Vec<String> {
+        self.inner.warnings().to_vec()
+    }
+
+    /// The trajectory's columns in order: (name, "number", bytes of native f64, NaN where a cell
+    /// is empty) or (name, "text", list of str).
+    fn trajectory_columns<'py>(&self, py: Python<'py>) -> PyResult<Vec<(String, &'static str, PyObject)>> {
+        let t = self.inner.trajectory().map_err(sim_err)?;
+        let mut out = Vec::with_capacity(t.columns.len());
+        for (name, col) in t.columns {
+            match col {
+                ColumnData::Number(v) => {
+                    let bytes: Vec<u8> = v
+                        .iter()
+                        .flat_map(|x| x.unwrap_or(f64::NAN).to_ne_bytes())
+                        .collect();
+                    out.push((name, "number", PyBytes::new(py, &bytes).into_any().unbind()));
+                }
+                ColumnData::Text(v) => {
+                    out.push((name, "text", PyList::new(py, v)?.into_any().unbind()));
+                }
+            }
+        }
+        Ok(out)
+    }
+
+    fn __repr__(&self) -> String {
+        let s = self.inner.summary();
+        format!(
+            "Flight(name={:?}, apogee_m={}, burn_time_s={})",
+            self.inner.name, s.apogee_m, s.burn_time_s
+        )
+    }
+}
+
+/// Seconds per `Scenario::fly` of `scenario` called from Rust (the best of `repeats`), for the
+/// speed comparison with the Python call (docs/speed.md).
+#[pyfunction]
+fn _native_fly_seconds(py: Python<'_>, scenario: &PyScenario, repeats: usize) -> PyResult<f64> {
+    let s = Arc::clone(&scenario.inner);
+    py.allow_threads(move || {
+        let mut best = f64::INFINITY;
+        for _ in 0..repeats.max(1) {
+            let t0 = std::time::Instant::now();
+            let f = s.fly()?;
+            std::hint::black_box(&f);
+            best = best.min(t0.elapsed().as_secs_f64());
+        }
+        Ok(best)
+    })
+    .map_err(sim_err)
+}
+
+// ---------------------------------------------------------------------------------------------
+// Campaign
+
+/// The paper's campaign (36 coupled flights, Appendix A, Isp shares), or a grid of gross masses
+/// and O/F: (table1, share, appendix_a) as JSON texts of their rows.
+#[pyfunction]
+#[pyo3(signature = (masses_kg=None, ofs=None, k_cd=None))]
+fn campaign(
+    py: Python<'_>,
+    masses_kg: Option<Vec<f64>>,
+    ofs: Option<Vec<f64>>,
+    k_cd: Option<f64>,
+) -> PyResult<(String, String, String)> {
+    let c = match (masses_kg, ofs, k_cd) {
+        (None, None, None) => Campaign::paper(),
+        (m, o, k) => Campaign::grid(
+            &m.unwrap_or_else(|| hyflight_sim::campaign::GROSS_MASSES_KG.to_vec()),
+            &o.unwrap_or_else(|| hyflight_sim::campaign::GROSS_OFS.to_vec()),
+            k,
+        )
+        .map_err(sim_err)?,
+    };
+    let r = run_interruptible(py, None, move || c.run(&|| {}))?.map_err(sim_err)?;
+    let j = |e: serde_json::Error| sim_err(SimError::Json(e));
+    Ok((
+        serde_json::to_string(&r.table1()).map_err(j)?,
+        serde_json::to_string(&r.share()).map_err(j)?,
+        serde_json::to_string(&r.appendix_a()).map_err(j)?,
+    ))
+}
+
+// ---------------------------------------------------------------------------------------------
+// Rocket performance
+
+/// `paper`, `all` or a whitespace-separated list of product names (the command line's rule).
+fn parse_products(text: &str) -> Products {
+    match text.trim().to_ascii_lowercase().as_str() {
+        "paper" | "paper11" | "" => Products::Paper,
+        "all" => Products::All,
+        _ => Products::Named(text.split_whitespace().map(String::from).collect()),
+    }
+}
+
+type SystemKey = (String, u64, String, u64, String);
+
+/// Systems already built (embedded NASA data), by fuel, temperatures, oxidizer and products.
+fn systems() -> &'static Mutex<HashMap<SystemKey, Arc<RocketSystem>>> {
+    static S: OnceLock<Mutex<HashMap<SystemKey, Arc<RocketSystem>>>> = OnceLock::new();
+    S.get_or_init(|| Mutex::new(HashMap::new()))
+}
+
+/// The rocket system of a propellant pair (built once, then shared).
+fn system(
+    fuel: &str,
+    t_fuel_k: f64,
+    ox: &str,
+    t_ox_k: f64,
+    products: &str,
+) -> Result<Arc<RocketSystem>, ThermoError> {
+    let key = (
+        fuel.to_string(),
+        t_fuel_k.to_bits(),
+        ox.to_string(),
+        t_ox_k.to_bits(),
+        products.trim().to_string(),
+    );
+    if let Some(s) = systems().lock().ok().and_then(|m| m.get(&key).cloned()) {
+        return Ok(s);
+    }
+    let s = Arc::new(
+        RocketSystem::new(
+            Database::nasa()?,
+            &Reactant::new(fuel, t_fuel_k),
+            &Reactant::new(ox, t_ox_k),
+            &parse_products(products),
+        )?
+        .with_transport(Transport::nasa()?)?,
+    );
+    if let Ok(mut m) = systems().lock() {
+        if m.len() > 256 {
+            m.clear();
+        }
+        m.insert(key, Arc::clone(&s));
+    }
+    Ok(s)
+}
+
+/// Output columns of a rocket case (the batch CSV's result columns, `error` aside).
+const RESULT_COLUMNS: [&str; 9] = [
+    "chamber_temperature_K",
+    "chamber_molar_mass_kg_kmol",
+    "chamber_gamma_s",
+    "throat_temperature_K",
+    "throat_viscosity_Pa_s",
+    "exit_temperature_K",
+    "exit_pressure_Pa",
+    "cstar_m_s",
+    "isp_vacuum_m_s",
+];
+
+fn result_values(r: &RocketSolution) -> [f64; 9] {
+    let e = &r.exits[0];
+    [
+        r.chamber.t_k,
+        r.chamber.molar_mass_kg_mol * 1e3,
+        r.chamber.gamma_s,
+        r.throat.t_k,
+        r.throat.viscosity_pa_s.unwrap_or(f64::NAN),
+        e.t_k,
+        e.p_pa,
+        r.cstar_m_s,
+        r.isp_vacuum_m_s(0),
+    ]
+}
+
+/// A number or a quantity with a unit ("30 bar").
+fn quantity(field: &str, v: &Bound<'_, PyAny>, dim: Dim) -> PyResult<f64> {
+    if let Ok(s) = v.extract::<String>() {
+        return parse_quantity(field, &s, dim).map_err(sim_err);
+    }
+    if v.is_instance_of::<pyo3::types::PyBool>() {
+        return Err(input_err(field, "a bool is not a number"));
+    }
+    v.extract::<f64>()
+        .map_err(|_| input_err(field, format!("{} is not a number", short_repr(v))))
+}
+
+/// A dimensionless number (a float, an int or a numeric text).
+fn number(field: &str, v: &Bound<'_, PyAny>) -> PyResult<f64> {
+    if let Ok(s) = v.extract::<String>() {
+        return s
+            .trim()
+            .parse::<f64>()
+            .map_err(|_| input_err(field, format!("'{s}' is not a number")));
+    }
+    if v.is_instance_of::<pyo3::types::PyBool>() {
+        return Err(input_err(field, "a bool is not a number"));
+    }
+    v.extract::<f64>()
+        .map_err(|_| input_err(field, format!("{} is not a number", short_repr(v))))
+}
+
+fn short_repr(v: &Bound<'_, PyAny>) -> String {
+    let mut s = v
+        .repr()
+        .map(|r| r.to_string())
+        .unwrap_or_else(|_| "<value>".into());
+    if s.len() > 60 {
+        s.truncate(57);
+        s.push_str("...");
+    }
+    s
+}
+
+/// One rocket case: ideal performance of a propellant pair (infinite-area combustor, chamber,
+/// throat and one supersonic exit), as the batch CSV's result columns.
+#[pyfunction]
+#[pyo3(signature = (fuel, oxidizer, of, pc, area_ratio, frozen=false, products="paper".to_string(), fuel_temperature=None, oxidizer_temperature=None))]
+#[allow(clippy::too_many_arguments)]
+fn rocket<'py>(
+    py: Python<'py>,
+    fuel: &str,
+    oxidizer: &str,
+    of: &Bound<'py, PyAny>,
+    pc: &Bound<'py, PyAny>,
+    area_ratio: &Bound<'py, PyAny>,
+    frozen: bool,
+    products: String,
+    fuel_temperature: Option<&Bound<'py, PyAny>>,
+    oxidizer_temperature: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let of = number("of", of)?;
+    let pc_pa = quantity("pc", pc, Dim::Pressure)?;
+    let eps = number("area_ratio", area_ratio)?;
+    let t_fuel = match fuel_temperature {
+        Some(v) => quantity("fuel_temperature", v, Dim::Temperature)?,
+        None => 298.15,
+    };
+    let t_ox = match oxidizer_temperature {
+        Some(v) => quantity("oxidizer_temperature", v, Dim::Temperature)?,
+        None => 298.15,
+    };
+    let (fuel, oxidizer) = (fuel.to_string(), oxidizer.to_string());
+    let flow = if frozen { Flow::Frozen } else { Flow::Shifting };
+    let values = py
+        .allow_threads(move || {
+            let sys = system(&fuel, t_fuel, &oxidizer, t_ox, &products)?;
+            sys.rocket(of, pc_pa, &[Exit::AreaRatio(eps)], flow, None)
+                .map(|r| result_values(&r))
+        })
+        .map_err(thermo_err)?;
+    let d = PyDict::new(py);
+    for (k, v) in RESULT_COLUMNS.iter().zip(values) {
+        d.set_item(*k, v)?;
+    }
+    Ok(d)
+}
+
+/// Input columns of a batch (the batch CSV's).
+const BATCH_COLUMNS: [&str; 9] = [
+    "fuel",
+    "fuel_temperature_K",
+    "oxidizer",
+    "oxidizer_temperature_K",
+    "products",
+    "of",
+    "chamber_pressure_Pa",
+    "area_ratio",
+    "frozen",
+];
+
+/// One batch row, read from its cells.
+struct BatchCase {
+    fuel: String,
+    t_fuel: f64,
+    ox: String,
+    t_ox: f64,
+    products: String,
+    of: f64,
+    pc_pa: f64,
+    area_ratio: f64,
+    frozen: bool,
+}
+
+impl BatchCase {
+    fn same_system(&self, o: &BatchCase) -> bool {
+        self.fuel == o.fuel
+            && self.ox == o.ox
+            && self.t_fuel.to_bits() == o.t_fuel.to_bits()
+            && self.t_ox.to_bits() == o.t_ox.to_bits()
+            && self.products == o.products
+            && self.frozen == o.frozen
+    }
+}
+
+fn is_missing(v: &Bound<'_, PyAny>) -> bool {
+    if v.is_none() {
+        return true;
+    }
+    // pandas.NA, pandas.NaT and polars' nulls arrive as None or as these singletons.
+    let t = v.get_type();
+    matches!(
+        t.name().map(|n| n.to_string()).as_deref(),
+        Ok("NAType") | Ok("NaTType")
+    )
+}
+
+fn cell_text(col: &str, v: &Bound<'_, PyAny>) -> Result<String, String> {
+    if is_missing(v) {
+        return Err(format!("{col}: missing value"));
+    }
+    v.extract::<String>()
+        .map(|s| s.trim().to_string())
+        .map_err(|_| format!("{col}: {} is not a text", short_repr(v)))
+}
+
+fn cell_number(col: &str, v: &Bound<'_, PyAny>) -> Result<f64, String> {
+    if is_missing(v) {
+        return Err(format!("{col}: missing value"));
+    }
+    if let Ok(s) = v.extract::<String>() {
+        return s
+            .trim()
+            .parse::<f64>()
+            .map_err(|_| format!("{col}: '{}' is not a number", s.trim()));
+    }
+    if v.is_instance_of::<pyo3::types::PyBool>() {
+        return Err(format!("{col}: {} is not a number", short_repr(v)));
+    }
+    v.extract::<f64>()
+        .map_err(|_| format!("{col}: {} is not a number", short_repr(v)))
+}
+
+fn cell_bool(col: &str, v: &Bound<'_, PyAny>) -> Result<bool, String> {
+    if is_missing(v) {
+        return Ok(false);
+    }
+    if let Ok(b) = v.extract::<bool>() {
+        return Ok(b);
+    }
+    if let Ok(s) = v.extract::<String>() {
+        return match s.trim().to_ascii_lowercase().as_str() {
+            "1" | "true" | "yes" => Ok(true),
+            "0" | "false" | "no" | "" => Ok(false),
+            other => Err(format!("{col}: '{other}' is not 0 or 1")),
+        };
+    }
+    match v.extract::<f64>() {
+        Ok(x) if x == 1.0 => Ok(true),
+        Ok(x) if x == 0.0 => Ok(false),
+        _ => Err(format!("{col}: {} is not 0 or 1", short_repr(v))),
+    }
+}
+
+/// A batch of rocket cases given as columns (sequences of one length; the batch CSV's input
+/// columns). Rows are solved in parallel (rayon), in input order; a bad row keeps its message in
+/// `error` and the others are solved. Returns the result columns (bytes of native f64, NaN on a
+/// failed row) and the list of errors ("" on a good row).
+#[pyfunction]
+fn rocket_batch_columns<'py>(
+    py: Python<'py>,
+    columns: &Bound<'py, PyDict>,
+) -> PyResult<(Vec<(String, Py<PyBytes>)>, Vec<String>)> {
+    let mut cols = Vec::with_capacity(BATCH_COLUMNS.len());
+    for name in BATCH_COLUMNS {
+        let c = columns.get_item(name)?.ok_or_else(|| {
+            input_err(
+                "table",
+                format!(
+                    "missing column '{name}' (needed: {}; order free, others ignored)",
+                    BATCH_COLUMNS.join(", ")
+                ),
+            )
+        })?;
+        let items: Vec<Bound<'py, PyAny>> = c
+            .try_iter()
+            .map_err(|_| input_err(name, "the column is not a sequence"))?
+            .collect::<PyResult<_>>()?;
+        cols.push(items);
+    }
+    let n = cols[0].len();
+    for (name, c) in BATCH_COLUMNS.iter().zip(&cols) {
+        if c.len() != n {
+            return Err(input_err(
+                name,
+                format!("has {} rows, column 'fuel' has {n}", c.len()),
+            ));
+        }
+    }
+    let cases: Vec<Result<BatchCase, String>> = (0..n)
+        .map(|i| {
+            Ok(BatchCase {
+                fuel: cell_text("fuel", &cols[0][i])?,
+                t_fuel: cell_number("fuel_temperature_K", &cols[1][i])?,
+                ox: cell_text("oxidizer", &cols[2][i])?,
+                t_ox: cell_number("oxidizer_temperature_K", &cols[3][i])?,
+                products: cell_text("products", &cols[4][i])?,
+                of: cell_number("of", &cols[5][i])?,
+                pc_pa: cell_number("chamber_pressure_Pa", &cols[6][i])?,
+                area_ratio: cell_number("area_ratio", &cols[7][i])?,
+                frozen: cell_bool("frozen", &cols[8][i])?,
+            })
+        })
+        .collect();
+    drop(cols);
+    let cancel = Arc::new(AtomicBool::new(false));
+    let stop = Arc::clone(&cancel);
+    let results = run_interruptible(py, Some(cancel), move || solve_batch(&cases, &stop))?;
+    let mut out: Vec<Vec<u8>> = vec![Vec::with_capacity(n * 8); RESULT_COLUMNS.len()];
+    let mut errors = Vec::with_capacity(n);
+    for r in &results {
+        match r {
+            Ok(v) => {
+                for (col, x) in out.iter_mut().zip(v) {
+                    col.extend_from_slice(&x.to_ne_bytes());
+                }
+                errors.push(String::new());
+            }
+            Err(msg) => {
+                for col in out.iter_mut() {
+                    col.extend_from_slice(&f64::NAN.to_ne_bytes());
+                }
+                errors.push(msg.clone());
+            }
+        }
+    }
+    let named = RESULT_COLUMNS
+        .iter()
+        .zip(out)
+        .map(|(k, b)| (k.to_string(), PyBytes::new(py, &b).unbind()))
+        .collect();
+    Ok((named, errors))
+}
+
+/// Solve the rows in contiguous chunks in parallel; within a chunk a row warm-starts from the
+/// previous one when both use the same system and flow model (as the command line's batch).
+// TODO: call the thermo crate's batch API once it is merged (it moves the CLI's batch runner
+// into crates/thermo); this is the same algorithm over rows already read.
+fn solve_batch(cases: &[Result<BatchCase, String>], stop: &AtomicBool) -> Vec<Result<[f64; 9], String>> {
+    let threads = rayon::current_num_threads().max(1);
+    let chunk = cases.len().div_ceil(threads * 8).max(1);
+    cases
+        .par_chunks(chunk)
+        .flat_map_iter(|cs| {
+            let mut prev: Option<(usize, RocketSolution)> = None;
+            let mut last_sys: Option<(usize, Result<Arc<RocketSystem>, String>)> = None;
+            cs.iter()
+                .enumerate()
+                .map(|(i, c)| {
+                    if stop.load(Ordering::Relaxed) {
+                        return Err("interrupted".to_string());
+                    }
+                    let c = c.as_ref().map_err(Clone::clone)?;
+                    // The system of the previous row is reused when this row has the same one.
+                    let reuse = last_sys.as_ref().and_then(|(j, s)| {
+                        cs[*j]
+                            .as_ref()
+                            .ok()
+                            .filter(|p| {
+                                p.fuel == c.fuel
+                                    && p.ox == c.ox
+                                    && p.t_fuel.to_bits() == c.t_fuel.to_bits()
+                                    && p.t_ox.to_bits() == c.t_ox.to_bits()
+                                    && p.products == c.products
+                            })
+                            .map(|_| s.clone())
+                    });
+                    let sys = match reuse {
+                        Some(s) => s,
+                        None => system(&c.fuel, c.t_fuel, &c.ox, c.t_ox, &c.products)
+                            .map_err(|e| e.to_string()),
+                    };
+                    last_sys = Some((i, sys.clone()));
+                    let sys = sys?;
+                    let flow = if c.frozen { Flow::Frozen } else { Flow::Shifting };
+                    let warm = prev
+                        .as_ref()
+                        .filter(|(j, _)| cs[*j].as_ref().is_ok_and(|p| p.same_system(c)))
+                        .map(|(_, r)| r);
+                    let r = sys
+                        .rocket(c.of, c.pc_pa, &[Exit::AreaRatio(c.area_ratio)], flow, warm)
+                        .map_err(|e| e.to_string());
+                    match r {
+                        Ok(sol) => {
+                            let v = result_values(&sol);
+                            prev = Some((i, sol));
+                            Ok(v)
+                        }
+                        Err(e) => Err(e),
+                    }
+                })
+                .collect::<Vec<_>>()
+        })
+        .collect()
+}
+
+// ---------------------------------------------------------------------------------------------
+
+/// hyflight's extension module (use the package `hyflight`).
+#[pymodule]
+fn _hyflight(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("InputError", m.py().get_type::<InputError>())?;
+    m.add("SolveError", m.py().get_type::<SolveError>())?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("RESULT_COLUMNS", RESULT_COLUMNS.to_vec())?;
+    m.add("BATCH_COLUMNS", BATCH_COLUMNS.to_vec())?;
+    m.add_class::<PyScenario>()?;
+    m.add_class::<PyFlight>()?;
+    m.add_function(wrap_pyfunction!(rocket, m)?)?;
+    m.add_function(wrap_pyfunction!(rocket_batch_columns, m)?)?;
+    m.add_function(wrap_pyfunction!(campaign, m)?)?;
+    m.add_function(wrap_pyfunction!(_native_fly_seconds, m)?)?;
+    Ok(())
+}
