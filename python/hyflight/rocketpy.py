@@ -168,7 +168,13 @@ def rocket(
     )
     mach = np.arange(0.0, mach_max + 0.5 * mach_step, mach_step)
     cd = scenario.drag_coefficient(mach)
-    curve = np.column_stack([mach, cd])
+    curve = rp.Function(
+        np.column_stack([mach, cd]),
+        inputs="Mach Number",
+        outputs="Drag Coefficient",
+        interpolation="linear",
+        extrapolation="constant",
+    )
     body = rp.Rocket(
         radius=r,
         mass=final_mass - float(m.dry_mass),
