@@ -443,7 +443,15 @@ fn campaign(
         )
         .map_err(sim_err)?,
     };
-    let r = run_interruptible(py, None, move || c.run(&|| {}))?.map_err(sim_err)?;
+    // A pool of its own: a campaign abandoned on Ctrl-C finishes there without holding up
+    // later calls queued on the global pool.
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(rayon::current_num_threads())
+        .thread_name(|i| format!("hyflight-campaign-{i}"))
+        .build()
+        .map_err(|e| PyRuntimeError::new_err(format!("cannot start the campaign's threads: {e}")))?;
+    let r = run_interruptible(py, None, move || pool.install(|| c.run(&|| {})))?
+        .map_err(sim_err)?;
     let j = |e: serde_json::Error| sim_err(SimError::Json(e));
     Ok((
         serde_json::to_string(&r.table1()).map_err(j)?,
