@@ -274,30 +274,23 @@ impl PyScenario {
         self.inner.case().vehicle.liftoff_mass_kg
     }
 
-    /// Fly the case (GIL released; Ctrl-C raises KeyboardInterrupt).
+    /// Fly the case with the GIL released. A flight takes milliseconds, so it runs on the
+    /// calling thread (a worker thread costs two thread switches, a measurable share of a
+    /// constant-Isp flight on a loaded machine); Ctrl-C is seen when it returns.
     fn fly(&self, py: Python<'_>) -> PyResult<PyFlight> {
-        let s = Arc::clone(&self.inner);
-        let (flight, summary) = run_interruptible(py, None, move || {
-            s.fly().map(|f| {
-                let mut j = f.summary_json(s.case());
-                j["metadata"] = serde_json::json!({
-                    "hyflight_version": env!("CARGO_PKG_VERSION"),
-                    "case_file": s.path().map(|p| p.display().to_string()),
-                    "case_sha256": s.sha256(),
-                    "unix_time_s": std::time::SystemTime::now()
-                        .duration_since(std::time::UNIX_EPOCH)
-                        .map(|d| d.as_secs())
-                        .unwrap_or(0),
-                    "interface": "python",
-                });
-                j["compare"] = serde_json::Value::Null;
-                (f, j)
-            })
-        })?
-        .map_err(sim_err)?;
+        let s = &*self.inner;
+        let flight = py
+            .allow_threads(|| std::panic::catch_unwind(AssertUnwindSafe(|| s.fly())))
+            .map_err(|p| {
+                PyRuntimeError::new_err(format!(
+                    "hyflight internal error (please report it): {}",
+                    panic_message(&*p)
+                ))
+            })?
+            .map_err(sim_err)?;
         Ok(PyFlight {
             inner: Arc::new(flight),
-            summary: summary.to_string(),
+            scenario: Arc::clone(&self.inner),
         })
     }
 
@@ -352,14 +345,28 @@ fn json_to_toml(path: &str, v: &serde_json::Value) -> PyResult<toml::Value> {
 #[pyclass(module = "hyflight._hyflight", name = "_Flight", frozen)]
 struct PyFlight {
     inner: Arc<Flight>,
-    summary: String,
+    /// The scenario flown (its case feeds summary.json).
+    scenario: Arc<Scenario>,
 }
 
 #[pymethods]
 impl PyFlight {
-    /// summary.json of the flight, as JSON text.
-    fn summary_json(&self) -> String {
-        self.summary.clone()
+    /// summary.json of the flight, as JSON text (with the run's metadata; `compare` is null).
+    fn summary_json(&self) -> PyResult<String> {
+        let s = &self.scenario;
+        let mut j = self.inner.summary_json(s.case());
+        j["metadata"] = serde_json::json!({
+            "hyflight_version": env!("CARGO_PKG_VERSION"),
+            "case_file": s.path().map(|p| p.display().to_string()),
+            "case_sha256": s.sha256(),
+            "unix_time_s": std::time::SystemTime::now()
+                .duration_since(std::time::UNIX_EPOCH)
+                .map(|d| d.as_secs())
+                .unwrap_or(0),
+            "interface": "python",
+        });
+        j["compare"] = serde_json::Value::Null;
+        serde_json::to_string(&j).map_err(|e| sim_err(SimError::Json(e)))
     }
 
     #[getter]
@@ -375,16 +382,19 @@ impl PyFlight {
     /// The trajectory's columns in order: (name, "number", bytes of native f64, NaN where a cell
     /// is empty) or (name, "text", list of str).
     fn trajectory_columns<'py>(&self, py: Python<'py>) -> PyResult<Vec<(String, &'static str, PyObject)>> {
-        let t = self.inner.trajectory().map_err(sim_err)?;
+        let f = &*self.inner;
+        let t = py.allow_threads(|| f.trajectory()).map_err(sim_err)?;
         let mut out = Vec::with_capacity(t.columns.len());
         for (name, col) in t.columns {
             match col {
                 ColumnData::Number(v) => {
-                    let bytes: Vec<u8> = v
-                        .iter()
-                        .flat_map(|x| x.unwrap_or(f64::NAN).to_ne_bytes())
-                        .collect();
-                    out.push((name, "number", PyBytes::new(py, &bytes).into_any().unbind()));
+                    let b = PyBytes::new_with(py, v.len() * 8, |buf| {
+                        for (chunk, x) in buf.chunks_exact_mut(8).zip(&v) {
+                            chunk.copy_from_slice(&x.unwrap_or(f64::NAN).to_ne_bytes());
+                        }
+                        Ok(())
+                    })?;
+                    out.push((name, "number", b.into_any().unbind()));
                 }
                 ColumnData::Text(v) => {
                     out.push((name, "text", PyList::new(py, v)?.into_any().unbind()));
