@@ -29,7 +29,7 @@ The paper's campaign::
 
 Errors raise :class:`InputError` (a ``ValueError``: the input is wrong) or :class:`SolveError`
 (a model failed on valid input), with the message the command line prints. Long calls release
-the GIL and Ctrl-C interrupts them.
+the GIL and Ctrl-C interrupts a batch or a campaign at once.
 
 Reference: docs/model.md in the hyflight repository (the model, section by section).
 """
@@ -330,8 +330,10 @@ class Scenario:
 
     def fly(self) -> "Flight":
         """Fly the case (for a hybrid: size it, search the constant swirl number if needed, fly
-        coupled). The flight runs in Rust with the GIL released; Ctrl-C raises
-        ``KeyboardInterrupt``. Raises :class:`InputError` or :class:`SolveError`."""
+        coupled). The flight runs in Rust on the calling thread with the GIL released (other
+        Python threads run meanwhile); a Ctrl-C during it raises ``KeyboardInterrupt`` as it
+        returns (a flight takes milliseconds). Raises :class:`InputError` or
+        :class:`SolveError`."""
         return Flight(self._s.fly(), self)
 
     def __repr__(self) -> str:

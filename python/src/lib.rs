@@ -18,8 +18,7 @@ use hyflight_sim::trajectory::ColumnData;
 use hyflight_sim::units::{parse_quantity, Dim};
 use hyflight_sim::{error_chain, Flight, Scenario, SimError};
 use hyflight_thermo::{
-    Database, Exit, Flow, Products, Reactant, RocketSolution, RocketSystem, ThermoError,
-    Transport,
+    Database, Exit, Flow, Products, Reactant, RocketSolution, RocketSystem, ThermoError, Transport,
 };
 use pyo3::create_exception;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
@@ -256,7 +255,10 @@ impl PyScenario {
                 if m.is_finite() && m >= 0.0 {
                     Ok(d.k_cd() * d.table().cd_only(m))
                 } else {
-                    Err(input_err("mach", format!("{m} is out of range: must be finite and >= 0")))
+                    Err(input_err(
+                        "mach",
+                        format!("{m} is out of range: must be finite and >= 0"),
+                    ))
                 }
             })
             .collect()
@@ -381,7 +383,10 @@ impl PyFlight {
 
     /// The trajectory's columns in order: (name, "number", bytes of native f64, NaN where a cell
     /// is empty) or (name, "text", list of str).
-    fn trajectory_columns<'py>(&self, py: Python<'py>) -> PyResult<Vec<(String, &'static str, PyObject)>> {
+    fn trajectory_columns<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<Vec<(String, &'static str, PyObject)>> {
         let f = &*self.inner;
         let t = py.allow_threads(|| f.trajectory()).map_err(sim_err)?;
         let mut out = Vec::with_capacity(t.columns.len());
@@ -459,9 +464,11 @@ fn campaign(
         .num_threads(rayon::current_num_threads())
         .thread_name(|i| format!("hyflight-campaign-{i}"))
         .build()
-        .map_err(|e| PyRuntimeError::new_err(format!("cannot start the campaign's threads: {e}")))?;
-    let r = run_interruptible(py, None, move || pool.install(|| c.run(&|| {})))?
-        .map_err(sim_err)?;
+        .map_err(|e| {
+            PyRuntimeError::new_err(format!("cannot start the campaign's threads: {e}"))
+        })?;
+    let r =
+        run_interruptible(py, None, move || pool.install(|| c.run(&|| {})))?.map_err(sim_err)?;
     let j = |e: serde_json::Error| sim_err(SimError::Json(e));
     Ok((
         serde_json::to_string(&r.table1()).map_err(j)?,
@@ -650,6 +657,9 @@ const BATCH_COLUMNS: [&str; 9] = [
     "frozen",
 ];
 
+/// A batch's result columns (name, bytes of native f64) and its `error` column.
+type BatchOutput = (Vec<(String, Py<PyBytes>)>, Vec<String>);
+
 /// One batch row, read from its cells.
 struct BatchCase {
     fuel: String,
@@ -727,8 +737,8 @@ fn cell_bool(col: &str, v: &Bound<'_, PyAny>) -> Result<bool, String> {
         };
     }
     match v.extract::<f64>() {
-        Ok(x) if x == 1.0 => Ok(true),
-        Ok(x) if x == 0.0 => Ok(false),
+        Ok(1.0) => Ok(true),
+        Ok(0.0) => Ok(false),
         _ => Err(format!("{col}: {} is not 0 or 1", short_repr(v))),
     }
 }
@@ -741,7 +751,7 @@ fn cell_bool(col: &str, v: &Bound<'_, PyAny>) -> Result<bool, String> {
 fn rocket_batch_columns<'py>(
     py: Python<'py>,
     columns: &Bound<'py, PyDict>,
-) -> PyResult<(Vec<(String, Py<PyBytes>)>, Vec<String>)> {
+) -> PyResult<BatchOutput> {
     let mut cols = Vec::with_capacity(BATCH_COLUMNS.len());
     for name in BATCH_COLUMNS {
         let c = columns.get_item(name)?.ok_or_else(|| {
@@ -817,14 +827,16 @@ fn rocket_batch_columns<'py>(
 /// previous one when both use the same system and flow model (as the command line's batch).
 // TODO: call the thermo crate's batch API once it is merged (it moves the CLI's batch runner
 // into crates/thermo); this is the same algorithm over rows already read.
-fn solve_batch(cases: &[Result<BatchCase, String>], stop: &AtomicBool) -> Vec<Result<[f64; 9], String>> {
+fn solve_batch(
+    cases: &[Result<BatchCase, String>],
+    stop: &AtomicBool,
+) -> Vec<Result<[f64; 9], String>> {
     let threads = rayon::current_num_threads().max(1);
     let chunk = cases.len().div_ceil(threads * 8).max(1);
     cases
         .par_chunks(chunk)
         .flat_map_iter(|cs| {
             let mut prev: Option<(usize, RocketSolution)> = None;
-            let mut last_sys: Option<(usize, Result<Arc<RocketSystem>, String>)> = None;
             cs.iter()
                 .enumerate()
                 .map(|(i, c)| {
@@ -832,28 +844,14 @@ fn solve_batch(cases: &[Result<BatchCase, String>], stop: &AtomicBool) -> Vec<Re
                         return Err("interrupted".to_string());
                     }
                     let c = c.as_ref().map_err(Clone::clone)?;
-                    // The system of the previous row is reused when this row has the same one.
-                    let reuse = last_sys.as_ref().and_then(|(j, s)| {
-                        cs[*j]
-                            .as_ref()
-                            .ok()
-                            .filter(|p| {
-                                p.fuel == c.fuel
-                                    && p.ox == c.ox
-                                    && p.t_fuel.to_bits() == c.t_fuel.to_bits()
-                                    && p.t_ox.to_bits() == c.t_ox.to_bits()
-                                    && p.products == c.products
-                            })
-                            .map(|_| s.clone())
-                    });
-                    let sys = match reuse {
-                        Some(s) => s,
-                        None => system(&c.fuel, c.t_fuel, &c.ox, c.t_ox, &c.products)
-                            .map_err(|e| e.to_string()),
+                    // Systems are built once per propellant pair and shared (see `system`).
+                    let sys = system(&c.fuel, c.t_fuel, &c.ox, c.t_ox, &c.products)
+                        .map_err(|e| e.to_string())?;
+                    let flow = if c.frozen {
+                        Flow::Frozen
+                    } else {
+                        Flow::Shifting
                     };
-                    last_sys = Some((i, sys.clone()));
-                    let sys = sys?;
-                    let flow = if c.frozen { Flow::Frozen } else { Flow::Shifting };
                     let warm = prev
                         .as_ref()
                         .filter(|(j, _)| cs[*j].as_ref().is_ok_and(|p| p.same_system(c)))
