@@ -57,6 +57,7 @@ __all__ = [
     "rocket_batch",
     "paper",
     "campaign",
+    "atmosphere",
     "ROCKET_INPUT_COLUMNS",
     "ROCKET_OUTPUT_COLUMNS",
     "__version__",
@@ -427,6 +428,19 @@ class Flight:
     def __repr__(self) -> str:
         s = self.summary["summary"]
         return f"Flight(name={self.name!r}, apogee_m={s['apogee_m']:.1f}, burn_time_s={s['burn_time_s']:.2f})"
+
+
+# ------------------------------------------------------------------------------------------------
+# Atmosphere
+
+
+def atmosphere(altitude_m: Union[float, Sequence[float], np.ndarray]) -> Dict[str, np.ndarray]:
+    """The U.S. 1976 standard atmosphere hyflight flies, at geometric altitudes (m, >= -5 km):
+    ``altitude_m``, ``temperature_K``, ``molecular_temperature_K`` (T·M0/M, equal to T below
+    80 km), ``pressure_Pa``, ``density_kg_m3``, ``speed_of_sound_m_s``, as numpy arrays (what
+    ``hyflight atmosphere`` prints). Raises :class:`InputError` below the model's floor."""
+    z = np.atleast_1d(np.asarray(altitude_m, dtype=np.float64))
+    return {k: np.asarray(v, dtype=np.float64) for k, v in _hyflight.atmosphere(z.tolist())}
 
 
 # ------------------------------------------------------------------------------------------------

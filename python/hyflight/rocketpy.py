@@ -135,13 +135,35 @@ def motor(
     )
 
 
-def environment(max_expected_height: float = 100_000.0) -> Any:
-    """A RocketPy ``Environment`` like hyflight's: the standard atmosphere, constant gravity
-    g0 = 9.80665 m/s², elevation 0, no wind. ``max_expected_height`` (m) bounds RocketPy's
-    atmosphere tables."""
+def environment(max_expected_height: float = 100_000.0, atmosphere: str = "standard") -> Any:
+    """A RocketPy ``Environment`` like hyflight's: constant gravity g0 = 9.80665 m/s²,
+    elevation 0, no wind, and
+
+    - ``atmosphere="standard"``: RocketPy's own standard atmosphere (ISA, equal to U.S. 1976
+      below 80 km, where RocketPy's table ends);
+    - ``atmosphere="hyflight"``: hyflight's U.S. 1976 atmosphere (:func:`hyflight.atmosphere`)
+      as a RocketPy custom atmosphere up to ``max_expected_height`` (m), for flights above
+      80 km. The molecular-scale temperature is given as the temperature, so that RocketPy's
+      ideal-gas density p/(R T) is hyflight's density at every altitude.
+    """
     rp = _rocketpy()
     env = rp.Environment(gravity=G0_M_S2, elevation=0.0, max_expected_height=max_expected_height)
-    env.set_atmospheric_model(type="standard_atmosphere")
+    if atmosphere == "standard":
+        env.set_atmospheric_model(type="standard_atmosphere")
+    elif atmosphere == "hyflight":
+        from . import atmosphere as _atm
+
+        z = np.linspace(0.0, max_expected_height, 2001)
+        a = _atm(z)
+        env.set_atmospheric_model(
+            type="custom_atmosphere",
+            pressure=np.column_stack([z, a["pressure_Pa"]]),
+            temperature=np.column_stack([z, a["molecular_temperature_K"]]),
+            wind_u=0,
+            wind_v=0,
+        )
+    else:
+        raise ValueError(f"atmosphere: {atmosphere!r} is not 'standard' or 'hyflight'")
     return env
 
 
@@ -197,13 +219,15 @@ def fly(
     rtol: float = 1e-8,
     max_time_step: float = 0.05,
     simulation_mode: str = "3 DOF",
+    atmosphere: str = "standard",
 ) -> Any:
     """Fly ``flight``'s vehicle and motor in RocketPy as hyflight flew it: vertical rail, no
-    wind, the environment of :func:`environment`, stopped at apogee. Returns RocketPy's
+    wind, the environment of :func:`environment` (``atmosphere``: ``"standard"`` or
+    ``"hyflight"``), stopped at apogee. Returns RocketPy's
     ``Flight`` (``.apogee`` is above the launch site, m)."""
     rp = _rocketpy()
     apogee = float(flight.summary["summary"]["apogee_m"])
-    env = environment(max_expected_height or max(1.2 * apogee, 10_000.0))
+    env = environment(max_expected_height or max(1.2 * apogee, 10_000.0), atmosphere)
     body = rocket(scenario, flight)
     return rp.Flight(
         rocket=body,

@@ -437,6 +437,43 @@ fn _native_fly_seconds(py: Python<'_>, scenario: &PyScenario, repeats: usize) ->
 }
 
 // ---------------------------------------------------------------------------------------------
+// Atmosphere
+
+/// The U.S. 1976 standard atmosphere hyflight flies, at geometric altitudes (m): columns
+/// altitude_m, temperature_K, molecular_temperature_K, pressure_Pa, density_kg_m3,
+/// speed_of_sound_m_s (as `hyflight atmosphere`).
+#[pyfunction]
+fn atmosphere(altitudes_m: Vec<f64>) -> PyResult<Vec<(&'static str, Vec<f64>)>> {
+    let atm = hyflight_flight::atmosphere::StandardAtmosphere::new();
+    let mut cols: [Vec<f64>; 6] = Default::default();
+    for &z in &altitudes_m {
+        // Out of the model's range here is the caller's altitude: an input error.
+        let st = atm
+            .state(z)
+            .map_err(|e| InputError::new_err(error_chain(&e)))?;
+        for (c, v) in cols.iter_mut().zip([
+            st.altitude_m,
+            st.temperature_k,
+            st.molecular_temperature_k,
+            st.pressure_pa,
+            st.density_kg_m3,
+            st.speed_of_sound_m_s,
+        ]) {
+            c.push(v);
+        }
+    }
+    let names = [
+        "altitude_m",
+        "temperature_K",
+        "molecular_temperature_K",
+        "pressure_Pa",
+        "density_kg_m3",
+        "speed_of_sound_m_s",
+    ];
+    Ok(names.into_iter().zip(cols).collect())
+}
+
+// ---------------------------------------------------------------------------------------------
 // Campaign
 
 /// The paper's campaign (36 coupled flights, Appendix A, Isp shares), or a grid of gross masses
@@ -888,6 +925,7 @@ fn _hyflight(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(rocket, m)?)?;
     m.add_function(wrap_pyfunction!(rocket_batch_columns, m)?)?;
     m.add_function(wrap_pyfunction!(campaign, m)?)?;
+    m.add_function(wrap_pyfunction!(atmosphere, m)?)?;
     m.add_function(wrap_pyfunction!(_native_fly_seconds, m)?)?;
     Ok(())
 }

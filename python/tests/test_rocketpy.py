@@ -6,7 +6,9 @@ Truth: RocketPy (an independent 6-DOF/3-DOF flight code) flying hyflight's predi
   flight (cases/appendix_a.toml) and a coupled hybrid flight (the paper's 233 kg rocket).
 - The flight: a full-flow constant-Isp rocket (tests/data/full_flow_constant_isp.toml, apogee
   about 32 km, inside RocketPy's standard atmosphere), vertical rail, no wind, gravity g0,
-  hyflight's C_D(Mach) curve: RocketPy's apogee against hyflight's (1 %).
+  hyflight's C_D(Mach) curve: RocketPy's apogee against hyflight's (1 %), with RocketPy's own
+  standard atmosphere and with hyflight's U.S. 1976 table given to RocketPy; and the throttled
+  Appendix A flight (339.7 km, above RocketPy's 80-km standard atmosphere) with hyflight's table.
 """
 
 from pathlib import Path
@@ -62,3 +64,25 @@ def test_rocketpy_apogee_of_a_full_flow_constant_isp_rocket(mode):
     rf = hrp.fly(s, f, simulation_mode=mode)
     assert rf.apogee == pytest.approx(ours, rel=1e-2), (rf.apogee, ours)
     assert rf.apogee_time == pytest.approx(f.summary["summary"]["apogee_time_s"], rel=1e-2)
+
+
+def test_rocketpy_apogee_with_hyflights_atmosphere_full_flow_and_throttled():
+    s = hyflight.Scenario.load(DATA / "full_flow_constant_isp.toml")
+    f = s.fly()
+    rf = hrp.fly(s, f, atmosphere="hyflight")
+    assert rf.apogee == pytest.approx(f.summary["summary"]["apogee_m"], rel=1e-3)
+    s = hyflight.Scenario.load(REPO / "cases" / "appendix_a.toml")
+    f = s.fly()
+    rf = hrp.fly(s, f, atmosphere="hyflight")
+    assert rf.apogee == pytest.approx(f.summary["summary"]["apogee_m"], rel=1e-2)
+
+
+def test_environment_is_hyflights():
+    env = hrp.environment(100_000.0, atmosphere="hyflight")
+    a = hyflight.atmosphere([0.0, 11_000.0, 50_000.0])
+    for k, z in enumerate([0.0, 11_000.0, 50_000.0]):
+        assert env.density(z) == pytest.approx(a["density_kg_m3"][k], rel=1e-3)
+        assert env.pressure(z) == pytest.approx(a["pressure_Pa"][k], rel=1e-6)
+    assert env.gravity(10_000.0) == pytest.approx(9.80665)
+    std = hrp.environment(80_000.0)
+    assert std.density(11_000.0) == pytest.approx(a["density_kg_m3"][1], rel=2e-3)

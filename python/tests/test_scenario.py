@@ -187,3 +187,14 @@ def test_drag_coefficient_is_the_case_table_scaled(appendix_a):
     np.testing.assert_allclose(s.drag_coefficient([1.0]), [0.64 * 0.766761919749])
     with pytest.raises(hyflight.InputError):
         s.drag_coefficient([-1.0])
+
+
+def test_val_us1976_atmosphere_table_values():
+    # U.S. Standard Atmosphere 1976 (NOAA-S/T 76-1562), Table I: sea level and 11 km geometric.
+    a = hyflight.atmosphere([0.0, 11_000.0])
+    assert a["pressure_Pa"][0] == pytest.approx(101_325.0)
+    assert a["density_kg_m3"][0] == pytest.approx(1.2250, rel=1e-4)
+    assert a["temperature_K"][1] == pytest.approx(216.774, abs=1e-2)
+    assert a["pressure_Pa"][1] == pytest.approx(22_699.9, rel=1e-4)
+    with pytest.raises(hyflight.InputError, match="outside the standard atmosphere"):
+        hyflight.atmosphere(-10_000.0)
