@@ -155,10 +155,14 @@ def environment(max_expected_height: float = 100_000.0, atmosphere: str = "stand
 
         z = np.linspace(0.0, max_expected_height, 2001)
         a = _atm(z)
+        # Where hyflight's pressure has underflowed to 0 (far above 100 km) the table stops:
+        # RocketPy inverts p(z) and needs it strictly decreasing; it holds the last value above.
+        keep = a["pressure_Pa"] > 0.0
+        z, p, t = z[keep], a["pressure_Pa"][keep], a["molecular_temperature_K"][keep]
         env.set_atmospheric_model(
             type="custom_atmosphere",
-            pressure=np.column_stack([z, a["pressure_Pa"]]),
-            temperature=np.column_stack([z, a["molecular_temperature_K"]]),
+            pressure=np.column_stack([z, p]),
+            temperature=np.column_stack([z, t]),
             wind_u=0,
             wind_v=0,
         )
