@@ -168,20 +168,26 @@ def _columns_of(table: Any) -> Tuple[Dict[str, Any], str]:
 
 
 def rocket_batch(table: Any) -> Any:
-    """A table of rocket cases, one a row, solved in parallel in Rust (rayon), in input order.
+    """A table of rocket cases, one a row, solved in parallel in Rust (rayon), in input order,
+    as ``hyflight rocket --batch`` solves a CSV file (the thermo crate's batch reader and
+    solver: same rules, same messages, same numbers for any thread count).
 
     ``table`` is a dict of equal-length columns (lists or numpy arrays) or a pandas / polars
-    DataFrame with the ``hyflight rocket --batch`` CSV's input columns (order free, others kept):
-    ``fuel``, ``fuel_temperature_K``, ``oxidizer``, ``oxidizer_temperature_K``, ``products``,
-    ``of``, ``chamber_pressure_Pa``, ``area_ratio``, ``frozen`` (0/1 or bool).
+    DataFrame with the batch CSV's input columns (order free, others kept): ``fuel``,
+    ``fuel_temperature_K``, ``oxidizer``, ``oxidizer_temperature_K``, ``products``, ``of``,
+    ``chamber_pressure_Pa``, ``area_ratio``, ``frozen`` (0/1 or bool); optionally
+    ``fuel_formula``, ``fuel_enthalpy``, ``oxidizer_formula``, ``oxidizer_enthalpy`` for a
+    reactant given by its formula (``"C 7.337 H 10.982 O 0.058"``) and assigned enthalpy
+    (``"-58 kJ/mol"``). A cell may be a number or its text; None / NA is an empty cell.
 
     Returns the same kind of table (a dict of numpy arrays for a dict): the input's columns,
     then :data:`ROCKET_OUTPUT_COLUMNS` and ``error``. A row that fails (a bad cell, NaN, an
     unknown species, no convergence) gets NaN results and its message in ``error`` (empty on a
     good row); the other rows are solved. Ctrl-C stops the remaining rows.
 
-    Raises :class:`InputError` only for the table as a whole (not a table, a missing column,
-    columns of different lengths).
+    Raises :class:`InputError` only for the table as a whole (not a table, a missing or
+    duplicated column, an input column named like a result column, columns of different
+    lengths).
     """
     cols, kind = _columns_of(table)
     results, errors = _hyflight.rocket_batch_columns(cols)

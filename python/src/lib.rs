@@ -3,11 +3,12 @@
 //! (`hyflight-thermo`). The Python layer (`hyflight/__init__.py`) turns what these functions
 //! return into dicts, numpy arrays and data frames; nothing here loops per flight step in Python.
 //!
-//! Long calls run on a worker thread with the GIL released; the calling thread waits in short
-//! slices and checks for signals between them, so Ctrl-C raises `KeyboardInterrupt` at once
-//! ([`run_interruptible`]). A batch of rocket cases stops its remaining rows; a flight or a
-//! campaign cannot be stopped inside the library, so it finishes on its worker thread and its
-//! result is dropped.
+//! The GIL is released while Rust works. A batch of rocket cases and a campaign run on a worker
+//! thread; the calling thread waits in short slices and checks for signals between them, so
+//! Ctrl-C raises `KeyboardInterrupt` at once ([`run_interruptible`]): a batch stops its
+//! remaining rows, a campaign (which the library cannot stop) finishes on its own thread pool
+//! and its result is dropped. A flight (milliseconds) runs on the calling thread; Ctrl-C is
+//! seen as it returns.
 //!
 //! Errors: `InputError` (a `ValueError`) for what the user gave, `SolveError` for a model that
 //! did not converge or a state that went non-finite; the message is the command line's
@@ -17,6 +18,7 @@ use hyflight_sim::campaign::Campaign;
 use hyflight_sim::trajectory::ColumnData;
 use hyflight_sim::units::{parse_quantity, Dim};
 use hyflight_sim::{error_chain, Flight, Scenario, SimError};
+use hyflight_thermo::batch;
 use hyflight_thermo::{
     Database, Exit, Flow, Products, Reactant, RocketSolution, RocketSystem, ThermoError, Transport,
 };
@@ -517,13 +519,9 @@ fn campaign(
 // ---------------------------------------------------------------------------------------------
 // Rocket performance
 
-/// `paper`, `all` or a whitespace-separated list of product names (the command line's rule).
+/// `paper`, `all` or a whitespace-separated list of product names (the batch CSV's rule).
 fn parse_products(text: &str) -> Products {
-    match text.trim().to_ascii_lowercase().as_str() {
-        "paper" | "paper11" | "" => Products::Paper,
-        "all" => Products::All,
-        _ => Products::Named(text.split_whitespace().map(String::from).collect()),
-    }
+    batch::parse_products(text)
 }
 
 type SystemKey = (String, u64, String, u64, String);
@@ -681,51 +679,17 @@ fn rocket<'py>(
     Ok(d)
 }
 
-/// Input columns of a batch (the batch CSV's).
-const BATCH_COLUMNS: [&str; 9] = [
-    "fuel",
-    "fuel_temperature_K",
-    "oxidizer",
-    "oxidizer_temperature_K",
-    "products",
-    "of",
-    "chamber_pressure_Pa",
-    "area_ratio",
-    "frozen",
-];
+/// Input columns of a batch (the batch CSV's): `hyflight_thermo::batch::INPUT_COLUMNS`.
+const BATCH_COLUMNS: [&str; 9] = batch::INPUT_COLUMNS;
 
 /// A batch's result columns (name, bytes of native f64) and its `error` column.
 type BatchOutput = (Vec<(String, Py<PyBytes>)>, Vec<String>);
-
-/// One batch row, read from its cells.
-struct BatchCase {
-    fuel: String,
-    t_fuel: f64,
-    ox: String,
-    t_ox: f64,
-    products: String,
-    of: f64,
-    pc_pa: f64,
-    area_ratio: f64,
-    frozen: bool,
-}
-
-impl BatchCase {
-    fn same_system(&self, o: &BatchCase) -> bool {
-        self.fuel == o.fuel
-            && self.ox == o.ox
-            && self.t_fuel.to_bits() == o.t_fuel.to_bits()
-            && self.t_ox.to_bits() == o.t_ox.to_bits()
-            && self.products == o.products
-            && self.frozen == o.frozen
-    }
-}
 
 fn is_missing(v: &Bound<'_, PyAny>) -> bool {
     if v.is_none() {
         return true;
     }
-    // pandas.NA, pandas.NaT and polars' nulls arrive as None or as these singletons.
+    // pandas.NA and pandas.NaT arrive as these singletons (polars' nulls as None).
     let t = v.get_type();
     matches!(
         t.name().map(|n| n.to_string()).as_deref(),
@@ -733,107 +697,89 @@ fn is_missing(v: &Bound<'_, PyAny>) -> bool {
     )
 }
 
+/// A cell as the text the batch CSV would hold: str as is, numbers in shortest round-trip
+/// form, bools as 1/0, a missing value (None, pandas.NA) empty. `Err` for a value of no
+/// CSV meaning (the row's error names the column).
 fn cell_text(col: &str, v: &Bound<'_, PyAny>) -> Result<String, String> {
     if is_missing(v) {
-        return Err(format!("{col}: missing value"));
-    }
-    v.extract::<String>()
-        .map(|s| s.trim().to_string())
-        .map_err(|_| format!("{col}: {} is not a text", short_repr(v)))
-}
-
-fn cell_number(col: &str, v: &Bound<'_, PyAny>) -> Result<f64, String> {
-    if is_missing(v) {
-        return Err(format!("{col}: missing value"));
+        return Ok(String::new());
     }
     if let Ok(s) = v.extract::<String>() {
-        return s
-            .trim()
-            .parse::<f64>()
-            .map_err(|_| format!("{col}: '{}' is not a number", s.trim()));
+        return Ok(s);
     }
-    if v.is_instance_of::<pyo3::types::PyBool>() {
-        return Err(format!("{col}: {} is not a number", short_repr(v)));
+    if let Ok(b) = v.downcast::<pyo3::types::PyBool>() {
+        return Ok(if b.is_true() { "1" } else { "0" }.into());
     }
-    v.extract::<f64>()
-        .map_err(|_| format!("{col}: {} is not a number", short_repr(v)))
-}
-
-fn cell_bool(col: &str, v: &Bound<'_, PyAny>) -> Result<bool, String> {
-    if is_missing(v) {
-        return Ok(false);
+    if let Ok(i) = v.extract::<i64>() {
+        return Ok(i.to_string());
     }
-    if let Ok(b) = v.extract::<bool>() {
-        return Ok(b);
+    if let Ok(x) = v.extract::<f64>() {
+        return Ok(format!("{x:?}"));
     }
-    if let Ok(s) = v.extract::<String>() {
-        return match s.trim().to_ascii_lowercase().as_str() {
-            "1" | "true" | "yes" => Ok(true),
-            "0" | "false" | "no" | "" => Ok(false),
-            other => Err(format!("{col}: '{other}' is not 0 or 1")),
-        };
-    }
-    match v.extract::<f64>() {
-        Ok(1.0) => Ok(true),
-        Ok(0.0) => Ok(false),
-        _ => Err(format!("{col}: {} is not 0 or 1", short_repr(v))),
-    }
+    Err(format!(
+        "{col}: {} is not a number or a text",
+        short_repr(v)
+    ))
 }
 
 /// A batch of rocket cases given as columns (sequences of one length; the batch CSV's input
-/// columns). Rows are solved in parallel (rayon), in input order; a bad row keeps its message in
-/// `error` and the others are solved. Returns the result columns (bytes of native f64, NaN on a
-/// failed row) and the list of errors ("" on a good row).
+/// columns, and its optional user-reactant columns). Each row is read by the thermo crate's
+/// batch reader (`hyflight_thermo::batch::parse_row`, the CSV's rules and messages) and solved
+/// as `hyflight rocket --batch` solves it: blocks of `WARM_BLOCK_ROWS` rows in parallel, a row
+/// warm-started from the previous row of its block when both use the same system and flow, so
+/// the results equal the command line's for any thread count. A bad row keeps its message in
+/// `error` and the others are solved. Returns the result columns (bytes of native f64, NaN on
+/// a failed row) and the errors ("" on a good row).
 #[pyfunction]
 fn rocket_batch_columns<'py>(
     py: Python<'py>,
     columns: &Bound<'py, PyDict>,
 ) -> PyResult<BatchOutput> {
-    let mut cols = Vec::with_capacity(BATCH_COLUMNS.len());
-    for name in BATCH_COLUMNS {
-        let c = columns.get_item(name)?.ok_or_else(|| {
-            input_err(
-                "table",
-                format!(
-                    "missing column '{name}' (needed: {}; order free, others ignored)",
-                    BATCH_COLUMNS.join(", ")
-                ),
-            )
-        })?;
+    let mut names: Vec<String> = Vec::with_capacity(columns.len());
+    let mut cols: Vec<Vec<Bound<'py, PyAny>>> = Vec::with_capacity(columns.len());
+    for (k, c) in columns.iter() {
+        let name: String = k
+            .extract()
+            .map_err(|_| input_err("table", "column names must be str"))?;
         let items: Vec<Bound<'py, PyAny>> = c
             .try_iter()
-            .map_err(|_| input_err(name, "the column is not a sequence"))?
+            .map_err(|_| input_err(&name, "the column is not a sequence"))?
             .collect::<PyResult<_>>()?;
+        names.push(name);
         cols.push(items);
     }
-    let n = cols[0].len();
-    for (name, c) in BATCH_COLUMNS.iter().zip(&cols) {
+    let header: Vec<&str> = names.iter().map(String::as_str).collect();
+    let layout = batch::Columns::from_header(&header).map_err(|e| {
+        input_err(
+            "table",
+            error_chain(&e).trim_start_matches("header: ").to_string(),
+        )
+    })?;
+    let n = cols.first().map_or(0, Vec::len);
+    for (name, c) in names.iter().zip(&cols) {
         if c.len() != n {
             return Err(input_err(
                 name,
-                format!("has {} rows, column 'fuel' has {n}", c.len()),
+                format!("has {} rows, column '{}' has {n}", c.len(), names[0]),
             ));
         }
     }
-    let cases: Vec<Result<BatchCase, String>> = (0..n)
+    let cases: Vec<Result<batch::Case, String>> = (0..n)
         .map(|i| {
-            Ok(BatchCase {
-                fuel: cell_text("fuel", &cols[0][i])?,
-                t_fuel: cell_number("fuel_temperature_K", &cols[1][i])?,
-                ox: cell_text("oxidizer", &cols[2][i])?,
-                t_ox: cell_number("oxidizer_temperature_K", &cols[3][i])?,
-                products: cell_text("products", &cols[4][i])?,
-                of: cell_number("of", &cols[5][i])?,
-                pc_pa: cell_number("chamber_pressure_Pa", &cols[6][i])?,
-                area_ratio: cell_number("area_ratio", &cols[7][i])?,
-                frozen: cell_bool("frozen", &cols[8][i])?,
-            })
+            let cells = names
+                .iter()
+                .zip(&cols)
+                .map(|(name, c)| cell_text(name, &c[i]))
+                .collect::<Result<Vec<String>, String>>()?;
+            let fields: Vec<&str> = cells.iter().map(String::as_str).collect();
+            batch::parse_row(&layout, &fields).map_err(|e| error_chain(&e))
         })
         .collect();
     drop(cols);
     let cancel = Arc::new(AtomicBool::new(false));
     let stop = Arc::clone(&cancel);
-    let results = run_interruptible(py, Some(cancel), move || solve_batch(&cases, &stop))?;
+    let results = run_interruptible(py, Some(cancel), move || solve_batch(&cases, &stop))?
+        .map_err(thermo_err)?;
     let mut out: Vec<Vec<u8>> = vec![Vec::with_capacity(n * 8); RESULT_COLUMNS.len()];
     let mut errors = Vec::with_capacity(n);
     for r in &results {
@@ -860,54 +806,74 @@ fn rocket_batch_columns<'py>(
     Ok((named, errors))
 }
 
-/// Solve the rows in contiguous chunks in parallel; within a chunk a row warm-starts from the
-/// previous one when both use the same system and flow model (as the command line's batch).
-// TODO: call the thermo crate's batch API once it is merged (it moves the CLI's batch runner
-// into crates/thermo); this is the same algorithm over rows already read.
+type RowResult = Result<[f64; 9], String>;
+
+/// Solve parsed rows in blocks of `WARM_BLOCK_ROWS` in parallel (the thermo batch's layout:
+/// results do not depend on the thread count). Systems are built once per reactants and
+/// products (`batch::system_for`, errors under their column) and shared.
 fn solve_batch(
-    cases: &[Result<BatchCase, String>],
+    cases: &[Result<batch::Case, String>],
     stop: &AtomicBool,
-) -> Vec<Result<[f64; 9], String>> {
-    let threads = rayon::current_num_threads().max(1);
-    let chunk = cases.len().div_ceil(threads * 8).max(1);
-    cases
-        .par_chunks(chunk)
-        .flat_map_iter(|cs| {
-            let mut prev: Option<(usize, RocketSolution)> = None;
-            cs.iter()
-                .enumerate()
-                .map(|(i, c)| {
+) -> Result<Vec<RowResult>, ThermoError> {
+    let db = Database::nasa()?;
+    let tr = Transport::nasa()?;
+    let key = |c: &batch::Case| format!("{:?}\u{1e}{:?}\u{1e}{:?}", c.fuel, c.oxidizer, c.products);
+    let mut distinct: Vec<&batch::Case> = Vec::new();
+    let mut seen = std::collections::HashSet::new();
+    for c in cases.iter().flatten() {
+        if seen.insert(key(c)) {
+            distinct.push(c);
+        }
+    }
+    let systems: HashMap<String, Result<Arc<RocketSystem>, String>> = distinct
+        .par_iter()
+        .map(|c| {
+            let s = batch::system_for(db, tr, c)
+                .map(Arc::new)
+                .map_err(|e| error_chain(&e));
+            (key(c), s)
+        })
+        .collect();
+    Ok(cases
+        .par_chunks(batch::WARM_BLOCK_ROWS)
+        .flat_map_iter(|block| {
+            let mut prev: Option<(String, bool, RocketSolution)> = None;
+            block
+                .iter()
+                .map(|c| {
                     if stop.load(Ordering::Relaxed) {
                         return Err("interrupted".to_string());
                     }
                     let c = c.as_ref().map_err(Clone::clone)?;
-                    // Systems are built once per propellant pair and shared (see `system`).
-                    let sys = system(&c.fuel, c.t_fuel, &c.ox, c.t_ox, &c.products)
-                        .map_err(|e| e.to_string())?;
-                    let flow = if c.frozen {
-                        Flow::Frozen
-                    } else {
-                        Flow::Shifting
-                    };
+                    let k = key(c);
+                    let sys = systems
+                        .get(&k)
+                        .ok_or_else(|| "internal: no system for the row".to_string())?
+                        .as_ref()
+                        .map_err(Clone::clone)?;
                     let warm = prev
                         .as_ref()
-                        .filter(|(j, _)| cs[*j].as_ref().is_ok_and(|p| p.same_system(c)))
-                        .map(|(_, r)| r);
-                    let r = sys
-                        .rocket(c.of, c.pc_pa, &[Exit::AreaRatio(c.area_ratio)], flow, warm)
-                        .map_err(|e| e.to_string());
-                    match r {
-                        Ok(sol) => {
-                            let v = result_values(&sol);
-                            prev = Some((i, sol));
-                            Ok(v)
+                        .filter(|(pk, pf, _)| *pk == k && *pf == c.frozen)
+                        .map(|(_, _, r)| r);
+                    let sol = batch::solve_case(sys, c, warm).map_err(|e| error_chain(&e))?;
+                    let v = result_values(&sol);
+                    let no_viscosity = sol.throat.viscosity_pa_s.is_none();
+                    let bad = v
+                        .iter()
+                        .enumerate()
+                        .any(|(i, x)| !(x.is_finite() || (i == 4 && no_viscosity)));
+                    if bad {
+                        // The thermo batch's rule and message: a non-finite result is an error.
+                        if let Err(e) = batch::result_fields(&sol) {
+                            return Err(error_chain(&e));
                         }
-                        Err(e) => Err(e),
                     }
+                    prev = Some((k, c.frozen, sol));
+                    Ok(v)
                 })
                 .collect::<Vec<_>>()
         })
-        .collect()
+        .collect())
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -32,7 +32,7 @@ def cea_rows(path):
 
 
 def as_batch(rows):
-    return {
+    t = {
         "fuel": [r["fuel"] for r in rows],
         "fuel_temperature_K": [float(r["t_fuel"]) for r in rows],
         "oxidizer": [r["oxidizer"] for r in rows],
@@ -43,12 +43,18 @@ def as_batch(rows):
         "area_ratio": [float(r["area_ratio"]) for r in rows],
         "frozen": [r["frozen"] == "1" for r in rows],
     }
+    if "fuel_formula" in rows[0]:  # user reactants: formula and assigned enthalpy
+        for side in ("fuel", "oxidizer"):
+            t[f"{side}_formula"] = [r[f"{side}_formula"] for r in rows]
+            t[f"{side}_enthalpy"] = [f"{r[f'{side}_h_kJ_mol']} kJ/mol" if r[f"{side}_h_kJ_mol"] else ""
+                                     for r in rows]
+    return t
 
 
 @pytest.mark.parametrize("path", REFERENCE, ids=[p.stem for p in REFERENCE])
 def test_val_cea_batch_every_reference_row(path):
     rows = cea_rows(path)
-    assert len(rows) > 50
+    assert len(rows) > 40
     out = hyflight.rocket_batch(as_batch(rows))
     assert list(out["error"]) == [""] * len(rows), [e for e in out["error"] if e][:3]
     for col, ref, k in CHECKED:
@@ -138,11 +144,11 @@ def test_batch_bad_rows_keep_their_message_and_the_good_rows_are_solved():
     t["oxidizer"][5] = None
     out = hyflight.rocket_batch(t)
     err = list(out["error"])
-    assert "of = NaN is out of range" in err[1]
+    assert err[1] == "of: 'NaN' is not a finite number"
     assert "unknown species 'C8H16,1-octen'" in err[2]
     assert err[3] == "chamber_pressure_Pa: 'abc' is not a number"
     assert err[4] == "frozen: 'maybe' is not 0 or 1"
-    assert err[5] == "oxidizer: missing value"
+    assert err[5].startswith("oxidizer: empty")
     assert err[0] == "" and err[6] == ""
     for k in hyflight.ROCKET_OUTPUT_COLUMNS:
         assert np.isfinite(out[k][[0, 6]]).all()
@@ -172,7 +178,7 @@ def test_batch_data_frames_in_and_out():
     out = hyflight.rocket_batch(df)
     assert isinstance(out, pd.DataFrame)
     assert list(out.columns) == list(df.columns) + list(hyflight.ROCKET_OUTPUT_COLUMNS) + ["error"]
-    assert out["error"][2].startswith("of = NaN") and np.isnan(out["cstar_m_s"][2])
+    assert out["error"][2] == "of: 'NaN' is not a finite number" and np.isnan(out["cstar_m_s"][2])
     ref = hyflight.rocket_batch(batch_table())
     assert out["cstar_m_s"][0] == ref["cstar_m_s"][0]
     pl = pytest.importorskip("polars")
@@ -182,4 +188,36 @@ def test_batch_data_frames_in_and_out():
     # a polars null is a missing value, not a crash
     pnull = pl.DataFrame(batch_table()).with_columns(
         pl.when(pl.int_range(pl.len()) == 1).then(None).otherwise(pl.col("of")).alias("of"))
-    assert hyflight.rocket_batch(pnull)["error"][1] == "of: missing value"
+    assert hyflight.rocket_batch(pnull)["error"][1] == "of: '' is not a number"
+
+
+CLI = REPO / "target" / "release" / "hyflight"
+
+
+@pytest.mark.skipif(not CLI.exists(), reason="needs target/release/hyflight (cargo build --release -p hyflight)")
+def test_regress_cli_batch_same_numbers_as_hyflight_rocket_batch(tmp_path):
+    import subprocess
+    n = 300  # several warm-start blocks, one bad row
+    t = batch_table(n)
+    t["frozen"] = [i % 3 == 0 for i in range(n)]
+    t["of"] = list(t["of"])
+    t["of"][7] = -1.0
+    inp, outp = tmp_path / "in.csv", tmp_path / "out.csv"
+    cols = list(t)
+    with open(inp, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(cols)
+        for i in range(n):
+            w.writerow([(int(t[c][i]) if c == "frozen" else
+                         repr(float(t[c][i])) if isinstance(t[c][i], (float, np.floating)) else t[c][i])
+                        for c in cols])
+    subprocess.run([str(CLI), "rocket", "--batch", str(inp), "--out", str(outp)], capture_output=True)
+    with open(outp, newline="") as f:
+        rows = list(csv.DictReader(f))
+    out = hyflight.rocket_batch(t)
+    assert len(rows) == n
+    for i, r in enumerate(rows):
+        assert out["error"][i] == r["error"], i
+        for k in hyflight.ROCKET_OUTPUT_COLUMNS:
+            want = float(r[k]) if r[k] else math.nan
+            assert (out[k][i] == want) or (math.isnan(want) and math.isnan(out[k][i])), (i, k)

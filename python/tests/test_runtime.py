@@ -96,7 +96,7 @@ def test_wrong_types_raise_and_do_not_crash():
     with pytest.raises(hyflight.InputError):
         hyflight.rocket(fuel="H2", oxidizer="O2", of=6.0, pc=None, area_ratio=5)
     out = hyflight.rocket_batch({**big_batch(3), "of": [object(), float("inf"), 2.0]})
-    assert out["error"][0].startswith("of: <object") and "of = inf" in out["error"][1]
+    assert out["error"][0].startswith("of: <object") and out["error"][1] == "of: 'inf' is not a finite number"
     assert out["error"][2] == ""
 
 
