@@ -701,18 +701,28 @@ fn is_missing(v: &Bound<'_, PyAny>) -> bool {
 /// form, bools as 1/0, a missing value (None, pandas.NA) empty. `Err` for a value of no
 /// CSV meaning (the row's error names the column).
 fn cell_text(col: &str, v: &Bound<'_, PyAny>) -> Result<String, String> {
+    use pyo3::types::{PyBool, PyFloat, PyInt, PyString};
+    // Type checks first: a failed `extract` builds a Python exception, which costs more than
+    // solving the row.
+    if let Ok(x) = v.downcast::<PyFloat>() {
+        return Ok(format!("{:?}", x.value()));
+    }
+    if let Ok(s) = v.downcast::<PyString>() {
+        return s
+            .to_cow()
+            .map(|c| c.into_owned())
+            .map_err(|e| format!("{col}: {e}"));
+    }
+    if let Ok(b) = v.downcast::<PyBool>() {
+        return Ok(if b.is_true() { "1" } else { "0" }.into());
+    }
+    if let Ok(i) = v.downcast::<PyInt>() {
+        return Ok(i.to_string());
+    }
     if is_missing(v) {
         return Ok(String::new());
     }
-    if let Ok(s) = v.extract::<String>() {
-        return Ok(s);
-    }
-    if let Ok(b) = v.downcast::<pyo3::types::PyBool>() {
-        return Ok(if b.is_true() { "1" } else { "0" }.into());
-    }
-    if let Ok(i) = v.extract::<i64>() {
-        return Ok(i.to_string());
-    }
+    // numpy scalars and other numbers
     if let Ok(x) = v.extract::<f64>() {
         return Ok(format!("{x:?}"));
     }
@@ -764,22 +774,32 @@ fn rocket_batch_columns<'py>(
             ));
         }
     }
-    let cases: Vec<Result<batch::Case, String>> = (0..n)
+    // Cells to text under the GIL; rows parsed and solved without it.
+    let rows: Vec<Result<Vec<String>, String>> = (0..n)
         .map(|i| {
-            let cells = names
+            names
                 .iter()
                 .zip(&cols)
                 .map(|(name, c)| cell_text(name, &c[i]))
-                .collect::<Result<Vec<String>, String>>()?;
-            let fields: Vec<&str> = cells.iter().map(String::as_str).collect();
-            batch::parse_row(&layout, &fields).map_err(|e| error_chain(&e))
+                .collect()
         })
         .collect();
     drop(cols);
     let cancel = Arc::new(AtomicBool::new(false));
     let stop = Arc::clone(&cancel);
-    let results = run_interruptible(py, Some(cancel), move || solve_batch(&cases, &stop))?
-        .map_err(thermo_err)?;
+    let results = run_interruptible(py, Some(cancel), move || {
+        let cases: Vec<Result<batch::Case, String>> = rows
+            .par_iter()
+            .map(|r| {
+                let cells = r.as_ref().map_err(Clone::clone)?;
+                let fields: Vec<&str> = cells.iter().map(String::as_str).collect();
+                batch::parse_row(&layout, &fields).map_err(|e| error_chain(&e))
+            })
+            .collect();
+        drop(rows);
+        solve_batch(&cases, &stop)
+    })?
+    .map_err(thermo_err)?;
     let mut out: Vec<Vec<u8>> = vec![Vec::with_capacity(n * 8); RESULT_COLUMNS.len()];
     let mut errors = Vec::with_capacity(n);
     for r in &results {
