@@ -15,6 +15,8 @@
 //! | [`erosion`] | diffusion film + surface kinetics, ṙ_t = Σ G/ρ_n | Eq. 15–22 |
 //! | [`separation`] | Kalt–Badal p_e/p_a = (2/3)(p_c/p_a)^(−0.2) | Eq. 33 |
 //! | [`motor`] | state, evaluate/advance, ṁ_min, ṁ_max | §V.C–D |
+//! | [`port_regression`] | ṙ = a G^n L^m (oxidizer or total flux), or the swirl law | — |
+//! | [`n2o_motor`] | N2O tank → injector → chamber balance, thrust, ground firing | — |
 //!
 //! ```no_run
 //! use hyflight_motor::{FlowDemand, Motor, MotorState};
@@ -43,7 +45,9 @@ pub mod erosion;
 pub mod fluid;
 pub mod injector;
 pub mod motor;
+pub mod n2o_motor;
 pub mod of_control;
+pub mod port_regression;
 pub mod regression;
 pub mod separation;
 pub mod tank;
