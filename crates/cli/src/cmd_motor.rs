@@ -75,6 +75,9 @@ pub fn run(args: Args) -> CliResult<()> {
         .as_ref()
         .ok_or_else(|| CliError::input("case", "a case file is required"))?;
     let text = std::fs::read_to_string(path).map_err(|e| CliError::io(path, e))?;
+    if hyflight_sim::n2o_case::is_n2o_case(&text) {
+        return crate::cmd_n2o::run(&text, path, &args.out);
+    }
     let case = MotorCase::parse(&text, path)?;
     let firing = fire(&case)?;
     write_outputs(&case, &firing, &args.out)?;

@@ -4,6 +4,7 @@
 
 mod cmd_flight;
 mod cmd_motor;
+mod cmd_n2o;
 mod cmd_paper;
 mod cmd_rocket;
 mod error;
@@ -42,6 +43,8 @@ enum Command {
     Motor(cmd_motor::Args),
     /// Reproduce the paper's whole campaign (36 flights, Appendix A, Isp shares)
     Paper(cmd_paper::Args),
+    /// Check the N2O motor against real firings (K240H, Halcyon, Defiance)
+    Validate(cmd_n2o::ValidateArgs),
 }
 
 fn main() -> ExitCode {
@@ -53,6 +56,7 @@ fn main() -> ExitCode {
         Command::Simulate(a) => cmd_flight::run_simulate(a),
         Command::Motor(a) => cmd_motor::run(a),
         Command::Paper(a) => cmd_paper::run(a),
+        Command::Validate(a) => cmd_n2o::run_validate(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

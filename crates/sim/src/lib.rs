@@ -26,6 +26,8 @@
 pub mod campaign;
 pub mod case;
 mod error;
+pub mod n2o_case;
+pub mod n2o_validation;
 pub mod output;
 pub mod paper;
 pub mod scenario;
