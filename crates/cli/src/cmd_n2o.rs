@@ -289,6 +289,30 @@ fn table(title: &str, c: &Comparison, extra: &[(String, f64)]) -> String {
     s
 }
 
+/// Halcyon's identification window: from the end of the ignition rise (thrust first at 50 % of
+/// peak) to 60 % of the measured burn (5 % of peak).
+pub fn halcyon_window(hot: &Curve) -> (f64, f64) {
+    let m = hot.metrics();
+    let rise = hot.first_reaching(0.05);
+    (
+        hot.first_reaching(0.5),
+        rise + HALCYON_FIT_FRACTION * m.burn_time_s,
+    )
+}
+
+/// Defiance's own C_d·A: the one whose liquid-phase burn (thrust above 50 % of peak) ends when the
+/// measured one does. (Its curve never falls below 5 % of peak: it is cut at 11.74 s at 500 N, so
+/// the 5 % burn time is the curve's span, not a property of the motor.)
+pub fn defiance_cd_area(def: &N2oCase, meas: &Curve) -> CliResult<(f64, N2oCase)> {
+    Ok(cd_area_for_burn_time(
+        def,
+        |m| m.liquid_end_s,
+        meas.metrics().liquid_end_s,
+        1e-6,
+        1e-3,
+    )?)
+}
+
 /// `hyflight validate`.
 pub fn run_validate(a: ValidateArgs) -> CliResult<()> {
     let mut report = String::new();
@@ -300,16 +324,17 @@ pub fn run_validate(a: ValidateArgs) -> CliResult<()> {
     // Halcyon: development.
     let hal = N2oCase::load(a.cases.join("halcyon.toml"))?;
     let hot = Curve::from_eng(&a.data.join("halcyon/engine_Halcyon_4thHotfire.eng"))?;
-    let t_fit = HALCYON_FIT_FRACTION * hot.metrics().burn_time_s;
+    let (t0, t_fit) = halcyon_window(&hot);
     let hal = if a.fit {
-        let r = identify(&hal, &hot, t_fit, 400)?;
+        let r = identify(&hal, &hot, t0, t_fit, 400)?;
         eprintln!(
-            "Halcyon identified on 0-{t_fit:.3} s: cd_area {:.6e} m2, fill {:.3} K, a {:.6e}, \
-             eta_cstar {:.5}; RMS {:.2} N after {} runs",
+            "Halcyon identified on {t0:.3}-{t_fit:.3} s: cd_area {:.6e} m2, fill {:.3} K, a {:.6e}, \
+             eta_cstar {:.5}, throat diameter {:.4} mm; RMS {:.2} N after {} runs",
             r.params.cd_area_m2,
             r.params.fill_t_k,
             r.params.a_si,
             r.params.eta_cstar,
+            1e3 * (4.0 * r.params.throat_area_m2 / std::f64::consts::PI).sqrt(),
             r.cost_n,
             r.evaluations
         );
@@ -320,27 +345,30 @@ pub fn run_validate(a: ValidateArgs) -> CliResult<()> {
     let (_, ch) = predict(&hal, &hot)?;
     let p = Identified::of(&hal)?;
     report += &table(
-        &format!("Halcyon (development; identified on 0-{t_fit:.3} s) vs the 4th hot fire"),
+        &format!("Halcyon (development; identified on {t0:.3}-{t_fit:.3} s) vs the 4th hot fire"),
         &ch,
         &[
             ("identified C_d·A (m²)".into(), p.cd_area_m2),
             ("identified fill temperature (K)".into(), p.fill_t_k),
             ("identified regression a (SI)".into(), p.a_si),
             ("identified η_c*".into(), p.eta_cstar),
+            ("identified throat area (m²)".into(), p.throat_area_m2),
         ],
     );
     // Defiance: held out; its burn time sets its C_d·A, the rest from Halcyon.
     let def = N2oCase::load(a.cases.join("defiance.toml"))?;
     let meas = Curve::from_csv(&a.data.join("defiance/Thrust_curve.csv"))?;
+    let own = Identified::of(&def)?;
     let def = Identified {
-        cd_area_m2: Identified::of(&def)?.cd_area_m2,
+        cd_area_m2: own.cd_area_m2,
+        throat_area_m2: own.throat_area_m2,
         ..p
     }
     .apply(&def)?;
-    let (cda, def) = cd_area_for_burn_time(&def, meas.metrics().burn_time_s, 1e-6, 1e-3)?;
+    let (cda, def) = defiance_cd_area(&def, &meas)?;
     let (_, cd) = predict(&def, &meas)?;
     report += &table(
-        "Defiance (held out; C_d·A from its burn time) vs Thrust_curve.csv",
+        "Defiance (held out; C_d·A from its liquid-phase burn time) vs Thrust_curve.csv",
         &cd,
         &[("C_d·A from the burn time (m²)".into(), cda)],
     );

@@ -538,12 +538,11 @@ impl N2oMotor {
         }))
     }
 
-    /// Commit a step of (at most) `dt_s` at the evaluated flows: the tank drains at ṁo (Heun),
-    /// the port grows at ṙ (Euler). The step is cut short where the fuel runs out.
-    pub fn advance(&mut self, out: &N2oOutput, dt_s: f64) -> MotorResult<N2oAdvance> {
-        let mut dt = positive("step dt_s", dt_s)?;
+    /// The step `advance` will take from `dt_s` at `out`: cut where the fuel or the tank runs
+    /// out, with the end it reaches there.
+    pub fn step_duration(&self, out: &N2oOutput, dt_s: f64) -> (f64, Option<N2oEnd>) {
         let d = &self.design;
-        let mut end = None;
+        let (mut dt, mut end) = (dt_s, None);
         if out.rdot_m_s > 0.0 {
             let dt_fuel = (d.r_outer_m - self.r_port_m) / out.rdot_m_s;
             if dt_fuel <= dt {
@@ -552,12 +551,19 @@ impl N2oMotor {
             }
         }
         let m_tank = self.tank.state().mass_kg;
-        let mut dm_o = out.mdot_o_kg_s * dt;
-        if dm_o >= m_tank * (1.0 - 1e-9) {
+        if out.mdot_o_kg_s * dt >= m_tank * (1.0 - 1e-9) {
             dt = m_tank * (1.0 - 1e-6) / out.mdot_o_kg_s;
-            dm_o = out.mdot_o_kg_s * dt;
             end = Some(N2oEnd::TankEmpty);
         }
+        (dt, end)
+    }
+
+    /// Commit a step of (at most) `dt_s` at the evaluated flows: the tank drains at ṁo (Heun),
+    /// the port grows at ṙ (Euler). The step is cut short where the fuel or the tank runs out.
+    pub fn advance(&mut self, out: &N2oOutput, dt_s: f64) -> MotorResult<N2oAdvance> {
+        let (dt, end) = self.step_duration(out, positive("step dt_s", dt_s)?);
+        let d = &self.design;
+        let dm_o = out.mdot_o_kg_s * dt;
         if dm_o > 0.0 {
             self.tank.step(out.mdot_o_kg_s, dt)?;
         }

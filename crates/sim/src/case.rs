@@ -15,11 +15,14 @@ use crate::units::{Dim, Quantity};
 use hyflight_flight::cases::APPENDIX_A_K_CD;
 use hyflight_flight::control::{ControlLaw, DEFAULT_DELTA};
 use hyflight_flight::drag::{CdTable, DragModel};
+use hyflight_flight::engine::Engine as _;
 use hyflight_flight::engine::{ConstantIspEngine, MinFlow, ThrustCurveEngine};
 use hyflight_flight::flight::{FlightConfig, Vehicle};
 use hyflight_flight::hybrid_flight::{HybridCase, OfControl};
+use hyflight_flight::n2o_engine::N2oEngine;
 use hyflight_flight::rasp::ThrustCurve;
 use hyflight_flight::sizing::size;
+use hyflight_motor::n2o_motor::N2oMotor;
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
@@ -83,6 +86,9 @@ pub enum EngineSpec {
     /// The paper's hybrid rocket, sized from its gross mass and gross O/F (MODEL.md §7) and
     /// flown coupled with its motor (§11).
     Hybrid(Box<HybridSpec>),
+    /// An N2O hybrid motor case file (path relative to the case file; `hyflight_sim::n2o_case`),
+    /// flown at full flow.
+    N2o { motor: PathBuf },
 }
 
 /// `[engine.min_flow]`: ṁ_min / ṁ_max.
@@ -301,6 +307,8 @@ pub enum CaseEngine {
     EngFile(ThrustCurveEngine),
     /// The coupled hybrid flight (sizing → motor → flight).
     Hybrid(Box<HybridCase>),
+    /// An N2O hybrid at full flow.
+    N2o(Box<N2oEngine>),
 }
 
 impl CaseEngine {
@@ -310,6 +318,7 @@ impl CaseEngine {
             CaseEngine::ConstantIsp(_) => "constant_isp",
             CaseEngine::EngFile(_) => "eng_file",
             CaseEngine::Hybrid(_) => "hybrid",
+            CaseEngine::N2o(_) => "n2o",
         }
     }
 }
@@ -459,6 +468,23 @@ pub fn build_case(file: CaseFile, base_dir: &Path) -> SimResult<Case> {
             };
             let engine = ConstantIspEngine::new(isp, mdot_max, min, m0 - mf)?;
             (vehicle, CaseEngine::ConstantIsp(engine))
+        }
+        EngineSpec::N2o { motor } => {
+            let (vehicle, _) = plain_vehicle(&file, table)?;
+            let p = base_dir.join(motor);
+            let m = crate::n2o_case::N2oCase::load(&p)?;
+            let engine = N2oEngine::new(N2oMotor::new(m.design.clone())?);
+            let prop = engine.propellant_remaining_kg();
+            if prop >= vehicle.liftoff_mass_kg {
+                return Err(SimError::input(
+                    "vehicle.gross_mass",
+                    format!(
+                        "{} kg must exceed the motor's propellant, {prop} kg",
+                        vehicle.liftoff_mass_kg
+                    ),
+                ));
+            }
+            (vehicle, CaseEngine::N2o(Box::new(engine)))
         }
         EngineSpec::EngFile { path } => {
             let (vehicle, m_final) = plain_vehicle(&file, table)?;

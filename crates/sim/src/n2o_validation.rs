@@ -86,8 +86,10 @@ impl Curve {
 
     /// A firing's thrust, closed by zero thrust at the end of the burn.
     pub fn from_firing(f: &N2oFiring) -> Curve {
-        let mut t: Vec<f64> = f.samples.iter().map(|s| s.t_s).collect();
-        let mut th: Vec<f64> = f.samples.iter().map(|s| s.thrust_n).collect();
+        let mut t: Vec<f64> = vec![0.0];
+        let mut th: Vec<f64> = vec![0.0];
+        t.extend(f.samples.iter().map(|s| s.t_s));
+        th.extend(f.samples.iter().map(|s| s.thrust_n));
         t.push(f.burn_time_s.max(t.last().copied().unwrap_or(0.0)));
         th.push(0.0);
         Curve { t_s: t, f_n: th }
@@ -96,7 +98,7 @@ impl Curve {
     /// Thrust at `t` (linear; 0 outside the curve).
     pub fn at(&self, t: f64) -> f64 {
         let (ts, fs) = (&self.t_s, &self.f_n);
-        if t < ts[0] || t > ts[ts.len() - 1] {
+        if ts.len() < 2 || t < ts[0] || t > ts[ts.len() - 1] {
             return 0.0;
         }
         let i = ts.partition_point(|&x| x <= t).clamp(1, ts.len() - 1);
@@ -115,6 +117,16 @@ impl Curve {
         pts.windows(2)
             .map(|w| 0.5 * (self.at(w[0]) + self.at(w[1])) * (w[1] - w[0]))
             .sum()
+    }
+
+    /// The first time the thrust reaches `fraction` of its peak (the end of an ignition rise).
+    pub fn first_reaching(&self, fraction: f64) -> f64 {
+        let peak = self.f_n.iter().copied().fold(f64::MIN, f64::max);
+        self.t_s
+            .iter()
+            .zip(&self.f_n)
+            .find(|(_, &f)| f >= fraction * peak)
+            .map_or(self.t_s[0], |(&t, _)| t)
     }
 
     /// The metrics of `ref_metrics.json`.
@@ -159,7 +171,7 @@ impl Curve {
             total_impulse_ns: total,
             peak_n: peak,
             burn_time_s: burn,
-            average_thrust_n: self.impulse_between(rise, fall) / burn,
+            average_thrust_n: total / burn,
             liquid_end_s: liquid_end,
             impulse_0_5s_ns: self.impulse_between(0.0, 5.0),
         }
@@ -174,7 +186,7 @@ pub struct CurveMetrics {
     pub peak_n: f64,
     /// First rise through to last fall below 5 % of peak (s).
     pub burn_time_s: f64,
-    /// Impulse over the 5 % burn ÷ burn time (N).
+    /// Total impulse ÷ the 5 % burn time (N), as `ref_metrics.json` defines it.
     pub average_thrust_n: f64,
     /// First fall below 50 % of peak after the peak (s).
     pub liquid_end_s: f64,
@@ -279,6 +291,8 @@ pub struct Identified {
     pub a_si: f64,
     /// c* efficiency.
     pub eta_cstar: f64,
+    /// Geometric throat area (m²); the exit area follows at the case's expansion ratio.
+    pub throat_area_m2: f64,
 }
 
 impl Identified {
@@ -305,6 +319,7 @@ impl Identified {
             fill_t_k,
             a_si,
             eta_cstar: d.eta_cstar,
+            throat_area_m2: d.a_throat_m2,
         })
     }
 
@@ -324,33 +339,38 @@ impl Identified {
             d.regression = PortRegression::flux(self.a_si, n, m, basis)?;
         }
         d.eta_cstar = self.eta_cstar;
+        // The nozzle's shape (expansion ratio) is kept; its scale follows the throat.
+        d.a_exit_m2 *= self.throat_area_m2 / d.a_throat_m2;
+        d.a_throat_m2 = self.throat_area_m2;
         d.validate()?;
         Ok(c)
     }
 
-    fn to_x(self) -> [f64; 4] {
+    fn to_x(self) -> [f64; NP] {
         [
             self.cd_area_m2.ln(),
             self.fill_t_k / 10.0,
             self.a_si.ln(),
             self.eta_cstar * 10.0,
+            self.throat_area_m2.ln(),
         ]
     }
 
-    fn from_x(x: &[f64; 4]) -> Identified {
+    fn from_x(x: &[f64; NP]) -> Identified {
         Identified {
             cd_area_m2: x[0].exp(),
             fill_t_k: 10.0 * x[1],
             a_si: x[2].exp(),
             eta_cstar: x[3] / 10.0,
+            throat_area_m2: x[4].exp(),
         }
     }
 }
 
-/// RMS thrust error (N) of `case` with parameters `p` against `meas` on [0, t_fit_s], at the
+/// RMS thrust error (N) of `case` with parameters `p` against `meas` on [t0_s, t1_s], at the
 /// measured curve's own sample times; a large penalty for inputs the model refuses (an
 /// overfilled tank, η_c* > 1).
-pub fn fit_cost(case: &N2oCase, p: &Identified, meas: &Curve, t_fit_s: f64) -> f64 {
+pub fn fit_cost(case: &N2oCase, p: &Identified, meas: &Curve, t0_s: f64, t1_s: f64) -> f64 {
     const PENALTY: f64 = 1e9;
     let Ok(c) = p.apply(case) else {
         return PENALTY;
@@ -361,7 +381,7 @@ pub fn fit_cost(case: &N2oCase, p: &Identified, meas: &Curve, t_fit_s: f64) -> f
     let pred = Curve::from_firing(&f);
     let (mut s, mut n) = (0.0, 0usize);
     for (&t, &fm) in meas.t_s.iter().zip(&meas.f_n) {
-        if t <= t_fit_s {
+        if t >= t0_s && t <= t1_s {
             s += (pred.at(t) - fm).powi(2);
             n += 1;
         }
@@ -371,6 +391,9 @@ pub fn fit_cost(case: &N2oCase, p: &Identified, meas: &Curve, t_fit_s: f64) -> f
     }
     (s / n as f64).sqrt()
 }
+
+/// Number of identified parameters.
+const NP: usize = 5;
 
 /// Result of an identification.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -382,62 +405,64 @@ pub struct FitResult {
     pub evaluations: usize,
 }
 
-/// Identify C_d·A, fill temperature, regression a and η_c* on `meas` over [0, t_fit_s] by
-/// Nelder–Mead from the case's own values; at most `max_eval` motor runs.
+/// Identify C_d·A, fill temperature, regression a, η_c* and the throat area on `meas` over [0, t_fit_s] by
+/// Nelder–Mead from the case's own values on the window [t0_s, t1_s] of the measured curve; at
+/// most `max_eval` motor runs.
 pub fn identify(
     case: &N2oCase,
     meas: &Curve,
-    t_fit_s: f64,
+    t0_s: f64,
+    t1_s: f64,
     max_eval: usize,
 ) -> SimResult<FitResult> {
     let start = Identified::of(case)?;
     let x0 = start.to_x();
     let evals = std::cell::Cell::new(0usize);
-    let cost = |x: &[f64; 4]| -> f64 {
+    let cost = |x: &[f64; NP]| -> f64 {
         evals.set(evals.get() + 1);
-        fit_cost(case, &Identified::from_x(x), meas, t_fit_s)
+        fit_cost(case, &Identified::from_x(x), meas, t0_s, t1_s)
     };
-    // Initial simplex: steps of 10 % in C_d·A and a, 2 K, 0.02 in η_c*.
-    let steps = [0.1, 0.2, 0.1, 0.2];
-    let mut simplex: Vec<([f64; 4], f64)> = Vec::with_capacity(5);
+    // Initial simplex: steps of 10 % in C_d·A, a and A_t, 2 K, 0.02 in η_c*.
+    let steps = [0.1, 0.2, 0.1, 0.2, 0.1];
+    let mut simplex: Vec<([f64; NP], f64)> = Vec::with_capacity(NP + 1);
     simplex.push((x0, cost(&x0)));
     for (k, st) in steps.iter().enumerate() {
         let mut x = x0;
         x[k] += st;
         simplex.push((x, cost(&x)));
     }
-    let centroid = |s: &[([f64; 4], f64)]| -> [f64; 4] {
-        let mut c = [0.0; 4];
-        for (x, _) in &s[..4] {
-            for k in 0..4 {
-                c[k] += x[k] / 4.0;
+    let centroid = |s: &[([f64; NP], f64)]| -> [f64; NP] {
+        let mut c = [0.0; NP];
+        for (x, _) in &s[..NP] {
+            for k in 0..NP {
+                c[k] += x[k] / NP as f64;
             }
         }
         c
     };
-    let along = |c: &[f64; 4], w: &[f64; 4], t: f64| -> [f64; 4] {
-        let mut x = [0.0; 4];
-        for k in 0..4 {
+    let along = |c: &[f64; NP], w: &[f64; NP], t: f64| -> [f64; NP] {
+        let mut x = [0.0; NP];
+        for k in 0..NP {
             x[k] = c[k] + t * (w[k] - c[k]);
         }
         x
     };
     while evals.get() < max_eval {
         simplex.sort_by(|a, b| a.1.total_cmp(&b.1));
-        let spread = simplex[4].1 - simplex[0].1;
+        let spread = simplex[NP].1 - simplex[0].1;
         if spread <= 1e-4 * simplex[0].1.max(1e-9) {
             break;
         }
         let c = centroid(&simplex);
-        let worst = simplex[4];
+        let worst = simplex[NP];
         let xr = along(&c, &worst.0, -1.0);
         let fr = cost(&xr);
         if fr < simplex[0].1 {
             let xe = along(&c, &worst.0, -2.0);
             let fe = cost(&xe);
-            simplex[4] = if fe < fr { (xe, fe) } else { (xr, fr) };
-        } else if fr < simplex[3].1 {
-            simplex[4] = (xr, fr);
+            simplex[NP] = if fe < fr { (xe, fe) } else { (xr, fr) };
+        } else if fr < simplex[NP - 1].1 {
+            simplex[NP] = (xr, fr);
         } else {
             let (xc, fc) = if fr < worst.1 {
                 let x = along(&c, &xr, 0.5);
@@ -447,7 +472,7 @@ pub fn identify(
                 (x, cost(&x))
             };
             if fc < worst.1.min(fr) {
-                simplex[4] = (xc, fc);
+                simplex[NP] = (xc, fc);
             } else {
                 let best = simplex[0].0;
                 for s in simplex.iter_mut().skip(1) {
@@ -465,10 +490,12 @@ pub fn identify(
     })
 }
 
-/// The injector C_d·A (m²) for which `case` burns for `burn_time_s` (5 % of peak), by bisection on
-/// ln C_d·A between `lo` and `hi` (m²): a larger injector empties the tank sooner.
+/// The injector C_d·A (m²) for which `case`'s burn time, as `burn_time` measures it on the
+/// thrust curve, is `burn_time_s`: bisection on ln C_d·A below `hi` (m²), down to `lo`; a larger
+/// injector empties the tank sooner, and the root nearest `hi` is taken.
 pub fn cd_area_for_burn_time(
     case: &N2oCase,
+    burn_time: fn(&CurveMetrics) -> f64,
     burn_time_s: f64,
     lo: f64,
     hi: f64,
@@ -478,22 +505,37 @@ pub fn cd_area_for_burn_time(
         c.design.injector = Injector::new(1.0, cda, c.design.injector.model)?;
         let f = fire(&c.design, &c.fire)?;
         Ok((
-            Curve::from_firing(&f).metrics().burn_time_s - burn_time_s,
+            burn_time(&Curve::from_firing(&f).metrics()) - burn_time_s,
             c,
         ))
     };
-    let (mut a, mut b) = (lo.ln(), hi.ln());
-    let (fa, _) = with(lo)?;
-    let (fb, _) = with(hi)?;
-    if fa.signum() == fb.signum() {
+    // Bracket: halve C_d·A from `hi` until the burn is longer than asked (a C_d·A so small that
+    // the nozzle cannot choke gives no burn at all and is skipped over).
+    let (mut b, mut fb) = (hi.ln(), with(hi)?.0);
+    let mut bracket = None;
+    let mut x = hi;
+    while x > lo {
+        let next = (x * 0.5).max(lo);
+        let (f, _) = with(next)?;
+        if f.signum() != fb.signum() && f > -burn_time_s * (1.0 - 1e-9) {
+            bracket = Some((next.ln(), f));
+            break;
+        }
+        (b, fb) = (next.ln(), f);
+        x = next;
+        if x <= lo {
+            break;
+        }
+    }
+    let Some((mut a, fa)) = bracket else {
         return Err(SimError::input(
             "injector.cd_area",
             format!(
-                "the burn time {burn_time_s} s is not reached between C_d·A {lo:e} and {hi:e} m² \
-                 (burn time errors {fa:.3} and {fb:.3} s)"
+                "the burn time {burn_time_s} s is not reached between C_d·A {lo:e} and {hi:e} m²"
             ),
         ));
-    }
+    };
+    let _ = fb;
     let mut fa = fa;
     for _ in 0..30 {
         let m = 0.5 * (a + b);

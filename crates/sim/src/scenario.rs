@@ -20,6 +20,7 @@ use hyflight_flight::events::FlightEvents;
 use hyflight_flight::flight::{fly, FlightOutcome};
 use hyflight_flight::hybrid::paper_system;
 use hyflight_flight::hybrid_flight::{fly_hybrid, HybridFlight};
+use hyflight_flight::n2o_engine::N2oSample;
 use hyflight_flight::summary::FlightSummary;
 use hyflight_thermo::Products;
 use sha2::{Digest, Sha256};
@@ -158,6 +159,13 @@ impl Scenario {
                         .map_err(|e| SimError::from(e).in_file(&label()))?,
                 ))
             }
+            CaseEngine::N2o(e) => {
+                let mut e = (**e).clone();
+                Flown::N2o(Box::new(
+                    fly(&c.vehicle, &mut e, &atm, &c.config)
+                        .map_err(|e| SimError::from(e).in_file(&label()))?,
+                ))
+            }
             CaseEngine::Hybrid(h) => {
                 let system = paper_system(&Products::Paper)?;
                 Flown::Hybrid(Box::new(
@@ -216,6 +224,8 @@ fn set_path(table: &mut toml::Table, path: &str, v: f64) -> SimResult<()> {
 pub enum Flown {
     Plain(Box<FlightOutcome>),
     Hybrid(Box<HybridFlight>),
+    /// An N2O hybrid at full flow, with its tank and chamber channels.
+    N2o(Box<FlightOutcome<N2oSample>>),
 }
 
 /// What [`Scenario::fly`] returns.
@@ -231,6 +241,7 @@ impl Flight {
     pub fn summary(&self) -> &FlightSummary {
         match &self.flown {
             Flown::Plain(o) => &o.summary,
+            Flown::N2o(o) => &o.summary,
             Flown::Hybrid(h) => &h.outcome.summary,
         }
     }
@@ -239,6 +250,7 @@ impl Flight {
     pub fn events(&self) -> &FlightEvents {
         match &self.flown {
             Flown::Plain(o) => &o.events,
+            Flown::N2o(o) => &o.events,
             Flown::Hybrid(h) => &h.outcome.events,
         }
     }
@@ -247,6 +259,7 @@ impl Flight {
     pub fn warnings(&self) -> &[String] {
         match &self.flown {
             Flown::Plain(o) => &o.warnings,
+            Flown::N2o(o) => &o.warnings,
             Flown::Hybrid(h) => &h.outcome.warnings,
         }
     }
@@ -254,7 +267,7 @@ impl Flight {
     /// The coupled hybrid flight, if the case flew one.
     pub fn hybrid(&self) -> Option<&HybridFlight> {
         match &self.flown {
-            Flown::Plain(_) => None,
+            Flown::Plain(_) | Flown::N2o(_) => None,
             Flown::Hybrid(h) => Some(h),
         }
     }
@@ -263,6 +276,7 @@ impl Flight {
     pub fn trajectory(&self) -> SimResult<Trajectory> {
         match &self.flown {
             Flown::Plain(o) => Trajectory::from_record(&o.record),
+            Flown::N2o(o) => Trajectory::from_record(&o.record),
             Flown::Hybrid(h) => Trajectory::from_record(&h.outcome.record),
         }
     }
@@ -272,6 +286,12 @@ impl Flight {
         let v = |s: FlightSample| (s.t_s, value(&s));
         match &self.flown {
             Flown::Plain(o) => o
+                .record
+                .samples
+                .iter()
+                .map(|s| v(s.without_engine()))
+                .collect(),
+            Flown::N2o(o) => o
                 .record
                 .samples
                 .iter()
@@ -291,6 +311,12 @@ impl Flight {
     pub fn samples(&self) -> Vec<FlightSample> {
         match &self.flown {
             Flown::Plain(o) => o
+                .record
+                .samples
+                .iter()
+                .map(|s| s.without_engine())
+                .collect(),
+            Flown::N2o(o) => o
                 .record
                 .samples
                 .iter()
