@@ -12,7 +12,7 @@ use crate::{CliError, CliResult};
 use hyflight_motor::n2o_motor::{fire, N2oFiring};
 use hyflight_sim::n2o_case::N2oCase;
 use hyflight_sim::n2o_validation::{
-    cd_area_for_burn_time, identify, predict, Comparison, Curve, Identified,
+    defiance_cd_area, halcyon_window, identify, predict, Comparison, Curve, Identified,
 };
 use hyflight_sim::output::{safe_file_stem, write_text};
 use std::fmt::Write as _;
@@ -263,9 +263,6 @@ pub struct ValidateArgs {
     pub report: Option<PathBuf>,
 }
 
-/// Fraction of Halcyon's measured burn the identification sees.
-pub const HALCYON_FIT_FRACTION: f64 = 0.6;
-
 fn table(title: &str, c: &Comparison, extra: &[(String, f64)]) -> String {
     let mut s = format!(
         "### {title}\n\n| quantity | measured | hyflight | error (%) |\n|---|---|---|---|\n"
@@ -287,30 +284,6 @@ fn table(title: &str, c: &Comparison, extra: &[(String, f64)]) -> String {
     }
     s.push('\n');
     s
-}
-
-/// Halcyon's identification window: from the end of the ignition rise (thrust first at 50 % of
-/// peak) to 60 % of the measured burn (5 % of peak).
-pub fn halcyon_window(hot: &Curve) -> (f64, f64) {
-    let m = hot.metrics();
-    let rise = hot.first_reaching(0.05);
-    (
-        hot.first_reaching(0.5),
-        rise + HALCYON_FIT_FRACTION * m.burn_time_s,
-    )
-}
-
-/// Defiance's own C_d·A: the one whose liquid-phase burn (thrust above 50 % of peak) ends when the
-/// measured one does. (Its curve never falls below 5 % of peak: it is cut at 11.74 s at 500 N, so
-/// the 5 % burn time is the curve's span, not a property of the motor.)
-pub fn defiance_cd_area(def: &N2oCase, meas: &Curve) -> CliResult<(f64, N2oCase)> {
-    Ok(cd_area_for_burn_time(
-        def,
-        |m| m.liquid_end_s,
-        meas.metrics().liquid_end_s,
-        1e-6,
-        1e-3,
-    )?)
 }
 
 /// `hyflight validate`.
