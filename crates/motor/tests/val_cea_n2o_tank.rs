@@ -7,8 +7,8 @@
 //! and vacuum Isp to 0.1 % (frozen rows with the named C-H-O-N list, shifting with all products).
 
 use hyflight_motor::fluid::saturation;
-use hyflight_motor::n2o_motor::{n2o_enthalpy_j_mol, n2o_reactant, N2O_PRODUCTS};
 use hyflight_motor::injector::Upstream;
+use hyflight_motor::n2o_motor::{n2o_enthalpy_j_mol, n2o_reactant, N2O_PRODUCTS};
 use hyflight_thermo::{Database, Exit, Flow, Products, Reactant, RocketSystem};
 use std::collections::HashMap;
 

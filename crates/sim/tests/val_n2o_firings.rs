@@ -1,0 +1,208 @@
+//! The N2O motor against real firings (docs/validation.md). The measured data are not in the
+//! project: set `HYFLIGHT_VALIDATION_DIR` to the validation folder (k240/, halcyon/, defiance/;
+//! a relative path is taken from the workspace root). Without it the tests print a notice and
+//! pass without checking.
+//!
+//! Tolerances, the openMotor way: each bound is the error hyflight reached when the test was
+//! written, rounded up, so a change that makes a prediction worse fails. K240H's errors are also
+//! checked against HRAP's own on the same curve (`k240/ref_metrics.json`).
+
+use hyflight_sim::n2o_case::N2oCase;
+use hyflight_sim::n2o_validation::{
+    defiance_cd_area, fit_cost, halcyon_window, predict, Comparison, Curve, Identified,
+};
+use std::path::PathBuf;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn data_dir() -> Option<PathBuf> {
+    let v = std::env::var_os("HYFLIGHT_VALIDATION_DIR")?;
+    let p = PathBuf::from(v);
+    Some(if p.is_absolute() { p } else { root().join(p) })
+}
+
+fn case(name: &str) -> N2oCase {
+    N2oCase::load(root().join("cases/n2o").join(name)).unwrap()
+}
+
+macro_rules! need_data {
+    () => {
+        match data_dir() {
+            Some(d) => d,
+            None => {
+                eprintln!(
+                    "HYFLIGHT_VALIDATION_DIR is not set: validation against real firings skipped"
+                );
+                return;
+            }
+        }
+    };
+}
+
+/// Assert |error| ≤ bound (%) for each (row prefix, bound).
+fn within(c: &Comparison, bounds: &[(&str, f64)]) {
+    for (q, b) in bounds {
+        let e = c.error_pct(q);
+        assert!(e.abs() <= *b, "{q}: error {e:+.2} % exceeds ±{b} %");
+    }
+}
+
+#[test]
+fn val_k240h_certified_curve_beats_hrap() {
+    let dir = need_data!();
+    let cert = Curve::from_csv(&dir.join("k240/certified.csv")).unwrap();
+    let (f, c) = predict(&case("k240h.toml"), &cert).unwrap();
+    for r in &c.rows {
+        eprintln!(
+            "K240H {}: {:.4} vs {:.4} ({:+.2} %)",
+            r.quantity, r.predicted, r.measured, r.error_pct
+        );
+    }
+    eprintln!(
+        "K240H RMS {:.2} N ({:.2} % of peak)",
+        c.rms_n, c.rms_pct_of_peak
+    );
+    // the certified curve's own numbers, as ref_metrics.json states them
+    assert!((c.measured.total_impulse_ns - 1768.9857).abs() < 0.01);
+    assert!((c.measured.burn_time_s - 7.8162).abs() < 1e-3);
+    within(
+        &c,
+        &[
+            ("total impulse", 2.0),
+            ("burn time", 5.5),
+            ("peak", 10.0),
+            ("average", 4.0),
+            ("liquid end", 4.25),
+            ("impulse 0-5", 1.5),
+        ],
+    );
+    assert!(c.rms_n <= 36.0, "RMS {} N", c.rms_n);
+    // HRAP MATLAB v1.06, deck as is (ref_metrics.json): impulse -2.5 %, burn time -25.6 %,
+    // impulse 0-5 s +11.3 %, RMS 62.05 N over 0-8.4 s.
+    let text = std::fs::read_to_string(dir.join("k240/ref_metrics.json")).unwrap();
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let h = &v["hrap_runs"]["hrap_matlab_v1.06_constOF_deck_as_is"];
+    let hrap_rms = h["rms_thrust_diff_0_8.4s_N"].as_f64().unwrap();
+    let hrap_imp = h["total_impulse_Ns"].as_f64().unwrap();
+    let hrap_burn = h["burn_time_5pct_s"].as_f64().unwrap();
+    assert!(c.rms_n < hrap_rms, "RMS {} N vs HRAP {hrap_rms} N", c.rms_n);
+    assert!(
+        (c.predicted.total_impulse_ns - 1768.9857).abs() < (hrap_imp - 1768.9857).abs(),
+        "impulse {} vs HRAP {hrap_imp}",
+        c.predicted.total_impulse_ns
+    );
+    assert!((c.predicted.burn_time_s - 7.8162).abs() < (hrap_burn - 7.8162).abs());
+    // the burn runs through the vapour phase to the end of the flow
+    assert!(f
+        .samples
+        .iter()
+        .any(|s| s.m_liquid_kg == 0.0 && s.thrust_n > 0.0));
+}
+
+#[test]
+fn val_halcyon_hot_fire_prediction_after_identification() {
+    let dir = need_data!();
+    let hot = Curve::from_eng(&dir.join("halcyon/engine_Halcyon_4thHotfire.eng")).unwrap();
+    let (_, c) = predict(&case("halcyon.toml"), &hot).unwrap();
+    for r in &c.rows {
+        eprintln!(
+            "Halcyon {}: {:.4} vs {:.4} ({:+.2} %)",
+            r.quantity, r.predicted, r.measured, r.error_pct
+        );
+    }
+    within(
+        &c,
+        &[
+            ("total impulse", 8.5),
+            ("burn time", 4.0),
+            ("peak", 3.75),
+            ("average", 4.75),
+            ("liquid end", 4.5),
+            ("impulse 0-5", 5.0),
+        ],
+    );
+    assert!(
+        c.rms_pct_of_peak <= 14.25,
+        "RMS {} % of peak",
+        c.rms_pct_of_peak
+    );
+}
+
+#[test]
+fn halcyon_committed_parameters_are_the_fit_minimum() {
+    let dir = need_data!();
+    let hot = Curve::from_eng(&dir.join("halcyon/engine_Halcyon_4thHotfire.eng")).unwrap();
+    let hal = case("halcyon.toml");
+    let (t0, t1) = halcyon_window(&hot);
+    let p = Identified::of(&hal).unwrap();
+    let c0 = fit_cost(&hal, &p, &hot, t0, t1);
+    eprintln!("Halcyon fit RMS {c0:.3} N on {t0:.3}-{t1:.3} s");
+    assert!(c0 < 170.0, "{c0}");
+    // 1 % steps in each parameter (0.2 K in T, 0.005 in η_c*, downwards only at its bound)
+    let steps: [(&str, fn(&mut Identified, f64)); 5] = [
+        ("cd_area", |p, s| p.cd_area_m2 *= 1.0 + 0.01 * s),
+        ("fill_t", |p, s| p.fill_t_k += 0.2 * s),
+        ("a", |p, s| p.a_si *= 1.0 + 0.01 * s),
+        ("eta", |p, s| p.eta_cstar -= 0.005 * s.abs()),
+        ("throat", |p, s| p.throat_area_m2 *= 1.0 + 0.01 * s),
+    ];
+    for (name, step) in steps {
+        for s in [-1.0, 1.0] {
+            let mut q = p;
+            step(&mut q, s);
+            let c = fit_cost(&hal, &q, &hot, t0, t1);
+            assert!(c >= c0 * (1.0 - 2e-3), "{name} {s:+}: {c} < {c0}");
+        }
+    }
+}
+
+#[test]
+fn val_defiance_held_out_prediction() {
+    let dir = need_data!();
+    let meas = Curve::from_csv(&dir.join("defiance/Thrust_curve.csv")).unwrap();
+    // Halcyon's regression, η_c* and fill temperature; Defiance's own geometry.
+    let hal = Identified::of(&case("halcyon.toml")).unwrap();
+    let def = case("defiance.toml");
+    let own = Identified::of(&def).unwrap();
+    let def = Identified {
+        cd_area_m2: own.cd_area_m2,
+        throat_area_m2: own.throat_area_m2,
+        ..hal
+    }
+    .apply(&def)
+    .unwrap();
+    let (cda, def) = defiance_cd_area(&def, &meas).unwrap();
+    let (_, c) = predict(&def, &meas).unwrap();
+    for r in &c.rows {
+        eprintln!(
+            "Defiance {}: {:.4} vs {:.4} ({:+.2} %)",
+            r.quantity, r.predicted, r.measured, r.error_pct
+        );
+    }
+    eprintln!("Defiance C_d·A {cda:.6e} m²");
+    // the one input it may set: its liquid-phase burn time
+    assert!(c.error_pct("liquid end").abs() < 0.1);
+    // the committed case holds that C_d·A
+    assert!(
+        (cda / own.cd_area_m2 - 1.0).abs() < 1e-3,
+        "{cda} vs {}",
+        own.cd_area_m2
+    );
+    // a poor prediction (docs/validation.md: Halcyon's regression burns Defiance's 5.5 mm web
+    // in about 2 s at its C_d·A); kept as bounds so that it cannot get worse unnoticed
+    within(
+        &c,
+        &[
+            ("total impulse", 87.0),
+            ("peak", 88.0),
+            ("impulse 0-5", 84.0),
+        ],
+    );
+    assert!(
+        c.rms_pct_of_peak <= 49.0,
+        "RMS {} % of peak",
+        c.rms_pct_of_peak
+    );
+}
