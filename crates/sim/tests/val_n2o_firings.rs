@@ -206,3 +206,34 @@ fn val_defiance_held_out_prediction() {
         c.rms_pct_of_peak
     );
 }
+
+/// `hyflight simulate` flies the N2O hybrid: the flight's burn is the motor's (ground firing
+/// and flight differ only through the ambient pressure), its channels are on the trajectory.
+#[test]
+fn regress_halcyon_vertical_flight_with_the_predicted_motor() {
+    let s = hyflight_sim::Scenario::load(root().join("cases/n2o/halcyon_flight.toml")).unwrap();
+    let f = s.fly().unwrap();
+    let sum = f.summary();
+    let ground =
+        hyflight_motor::n2o_motor::fire(&case("halcyon.toml").design, &case("halcyon.toml").fire)
+            .unwrap();
+    eprintln!(
+        "Halcyon vertical: apogee {:.1} m, burn {:.3} s (ground firing {:.3} s)",
+        sum.apogee_m, sum.burn_time_s, ground.burn_time_s
+    );
+    assert!((sum.burn_time_s / ground.burn_time_s - 1.0).abs() < 0.05);
+    assert!(
+        sum.apogee_m > 2000.0 && sum.apogee_m < 6000.0,
+        "{}",
+        sum.apogee_m
+    );
+    let t = f.trajectory().unwrap();
+    let mut csv = Vec::new();
+    t.write_csv(&mut csv).unwrap();
+    let head = String::from_utf8_lossy(&csv);
+    let head = head.lines().next().unwrap();
+    assert!(
+        head.contains("p_tank_pa") && head.contains("m_liquid_kg"),
+        "{head}"
+    );
+}
