@@ -436,7 +436,6 @@ impl N2oMotor {
             }
         };
         let root = brent(&mut resid, a, b, fa, fb, PC_REL_TOL, MAX_EVAL);
-        drop(resid);
         let root = match root {
             Ok(r) => r,
             Err(e) => {

@@ -141,7 +141,8 @@ fn halcyon_committed_parameters_are_the_fit_minimum() {
     eprintln!("Halcyon fit RMS {c0:.3} N on {t0:.3}-{t1:.3} s");
     assert!(c0 < 170.0, "{c0}");
     // 1 % steps in each parameter (0.2 K in T, 0.005 in η_c*, downwards only at its bound)
-    let steps: [(&str, fn(&mut Identified, f64)); 5] = [
+    type Step = fn(&mut Identified, f64);
+    let steps: [(&str, Step); 5] = [
         ("cd_area", |p, s| p.cd_area_m2 *= 1.0 + 0.01 * s),
         ("fill_t", |p, s| p.fill_t_k += 0.2 * s),
         ("a", |p, s| p.a_si *= 1.0 + 0.01 * s),
