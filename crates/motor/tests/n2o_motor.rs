@@ -104,3 +104,22 @@ fn regress_k240_sized_firing_conserves_mass_and_ends() {
         .windows(2)
         .all(|w| w[1].p_tank_pa <= w[0].p_tank_pa * (1.0 + 1e-9)));
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(256))]
+    /// The total-flux law's fixed point satisfies ṙ = a ((ṁo + ṁf)/A)^n L^m over a wide range,
+    /// and burns faster than the oxidizer-flux law with the same coefficients.
+    #[test]
+    fn total_flux_fixed_point_over_the_range(
+        a in 1e-5f64..1e-3, n in 0.2f64..0.9, m in -0.3f64..0.3, mo in 1e-3f64..20.0,
+        r in 5e-3f64..0.1, l in 0.05f64..2.0, rho in 700.0f64..1200.0,
+    ) {
+        let tot = PortRegression::flux(a, n, m, FluxBasis::Total).unwrap();
+        let f = tot.fuel_flow(mo, r, l, rho).unwrap();
+        let g = (mo + f.mdot_f_kg_s) / (PI * r * r);
+        let rdot = a * g.powf(n) * l.powf(m);
+        proptest::prop_assert!((f.rdot_m_s / rdot - 1.0).abs() < 1e-10);
+        let ox = PortRegression::flux(a, n, m, FluxBasis::Oxidizer).unwrap();
+        proptest::prop_assert!(f.rdot_m_s > ox.fuel_flow(mo, r, l, rho).unwrap().rdot_m_s);
+    }
+}
