@@ -26,14 +26,25 @@ fn col(header: &str, name: &str) -> usize {
 fn motor_fires_the_k240h_case_and_writes_every_file() {
     let out = out_dir("k240");
     let o = bin()
-        .args(["motor", root().join("cases/n2o/k240h.toml").to_str().unwrap(), "--out"])
+        .args([
+            "motor",
+            root().join("cases/n2o/k240h.toml").to_str().unwrap(),
+            "--out",
+        ])
         .arg(&out)
         .output()
         .unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "{err}");
     assert!(err.contains("ended by FlowStopped"), "{err}");
-    for f in ["motor.csv", "K240H.eng", "K240H.rse", "motor.png", "motor.svg", "summary.json"] {
+    for f in [
+        "motor.csv",
+        "K240H.eng",
+        "K240H.rse",
+        "motor.png",
+        "motor.svg",
+        "summary.json",
+    ] {
         assert!(out.join(f).is_file(), "{f} missing");
     }
     // no temporary files left behind
@@ -82,7 +93,10 @@ fn motor_fires_the_k240h_case_and_writes_every_file() {
         .collect();
     assert!(masses.len() > 50);
     assert!(masses.windows(2).all(|w| w[1] <= w[0] + 1e-9));
-    assert!(masses[0] > 1400.0 && masses.last().unwrap().abs() < 1e-6, "{masses:?}");
+    assert!(
+        masses[0] > 1400.0 && masses.last().unwrap().abs() < 1e-6,
+        "{masses:?}"
+    );
     // .eng header: name, 64 mm × 908 mm, propellant burnt, total with the dry mass
     let eng = std::fs::read_to_string(out.join("K240H.eng")).unwrap();
     let h: Vec<&str> = eng.lines().nth(1).unwrap().split_whitespace().collect();
@@ -100,13 +114,28 @@ fn n2o_case_name_cannot_escape_the_output_folder_and_errors_name_the_field() {
         .replace("name = \"K240H\"", "name = \"../evil/x\"");
     let case = out.join("case.toml");
     std::fs::write(&case, &text).unwrap();
-    let o = bin().args(["motor"]).arg(&case).arg("--out").arg(&out).output().unwrap();
+    let o = bin()
+        .args(["motor"])
+        .arg(&case)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(out.join("_._evil_x.eng").is_file());
     assert!(!Path::new(&out).join("../evil").exists());
     let bad = text.replace("model = \"spi\"", "model = \"xyz\"");
     std::fs::write(&case, bad).unwrap();
-    let o = bin().args(["motor"]).arg(&case).arg("--out").arg(out.join("b")).output().unwrap();
+    let o = bin()
+        .args(["motor"])
+        .arg(&case)
+        .arg("--out")
+        .arg(out.join("b"))
+        .output()
+        .unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(!o.status.success() && err.contains("injector.model"), "{err}");
+    assert!(
+        !o.status.success() && err.contains("injector.model"),
+        "{err}"
+    );
 }

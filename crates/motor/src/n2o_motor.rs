@@ -9,7 +9,9 @@
 //! enthalpy has its own reference state, so h₁ is put on thermo.inp's basis (ideal gas, enthalpy
 //! of formation included) by adding the real fluid's departure from the ideal gas at the same T:
 //!
-//!     h_ox(T, ρ) = h°_N2O(T) [thermo.inp, ideal gas] + M (h_EOS(T, ρ) − h_EOS,ideal(T))
+//! ```text
+//! h_ox(T, ρ) = h°_N2O(T) [thermo.inp, ideal gas] + M (h_EOS(T, ρ) − h_EOS,ideal(T))
+//! ```
 //!
 //! with h_EOS,ideal(T) = lim_{ρ→0} h_EOS(T, ρ). The reactant is `N 2 O 1` at that assigned
 //! enthalpy (CEA's `h,kj/mol=`), rebuilt whenever the tank state changes.

@@ -2,9 +2,9 @@
 //! total mass flux) or the paper's swirl law ṙ = a0 Go^n1 (1 + Sg²)^n2 at a fixed swirl number;
 //! ṁf = ρ ṙ 2π r_p L (SI: m, m/s, kg/s, kg/(m² s)).
 //!
-//! With the total flux G = (ṁo + ṁf)/(π r_p²) the fuel flow appears on both sides; it is solved
-//! by a fixed-point iteration, which contracts because n < 1 and ṁf < ṁo in any hybrid
-//! (d ṁf/d ṁf = n ṁf/(ṁo + ṁf) < 1).
+//! With the total flux G = (ṁo + ṁf)/(π r_p²) the fuel flow appears on both sides,
+//! ṁf = c (ṁo + ṁf)^n; it is solved by Newton's method on that convex equation (one root for
+//! n < 1, since the right side's slope n ṁf/(ṁo + ṁf) < 1 there).
 //!
 //! ## Reference
 //! Marxman, Wooldridge & Muzzy (1964) for the G^n form; Sutton & Biblarz, *Rocket Propulsion
@@ -112,23 +112,30 @@ impl PortRegression {
                 m,
                 basis: FluxBasis::Total,
             } => {
-                let k = a_si * l.powf(m);
-                let mut mf = burn * k * go.powf(n);
-                let mut done = false;
+                // ṁf = c (ṁo + ṁf)^n, c = burn a L^m / A^n: Newton on the convex, increasing
+                // F(x) = x − c (ṁo + x)^n from x₀ = max(ṁo, (c 2^n)^(1/(1−n))), where
+                // F(x₀) ≥ 0 (c (ṁo + x₀)^n ≤ c (2 x₀)^n ≤ x₀): the iterates fall monotonically
+                // onto the root.
+                let c = burn * a_si * l.powf(m) / area.powf(n);
+                let mut mf = mdot_o.max((c * 2f64.powf(n)).powf(1.0 / (1.0 - n)));
+                let mut done = mdot_o == 0.0;
+                let mut resid = f64::NAN;
                 for _ in 0..FIXED_POINT_MAX {
-                    let next = burn * k * ((mdot_o + mf) / area).powf(n);
-                    let diff = (next - mf).abs();
-                    mf = next;
-                    if diff <= FIXED_POINT_TOL * mf.max(1e-300) {
-                        done = true;
+                    if done {
                         break;
                     }
+                    let g = c * (mdot_o + mf).powf(n);
+                    let dg = n * g / (mdot_o + mf);
+                    let next = mf - (mf - g) / (1.0 - dg);
+                    resid = (next - mf).abs();
+                    mf = next;
+                    done = resid <= FIXED_POINT_TOL * mf.abs().max(1e-300);
                 }
-                if !done || !mf.is_finite() {
+                if !done || !mf.is_finite() || mf < 0.0 {
                     return Err(MotorError::NotConverged {
-                        what: "total-flux regression (fixed point on ṁf)",
+                        what: "total-flux regression (Newton on ṁf)",
                         iterations: FIXED_POINT_MAX,
-                        residual: mf,
+                        residual: resid,
                         tolerance: FIXED_POINT_TOL,
                         context: format!("ṁo {mdot_o} kg/s, port radius {r} m, length {l} m"),
                     });

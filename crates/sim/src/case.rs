@@ -1,7 +1,8 @@
 //! Case files: the TOML schema of a flight (`[vehicle]`, `[engine]`, `[drag]`, `[throttle]`,
 //! `[simulation]`) and its translation into checked SI models.
 //!
-//! `[engine]`'s `type` selects `constant_isp`, `eng_file` or `hybrid` (a tagged enum). A
+//! `[engine]`'s `type` selects `constant_isp`, `eng_file`, `hybrid` or `n2o` (an N2O motor case
+//! file, `motor = "<path>"`, flown at full flow; `crate::n2o_case`) (a tagged enum). A
 //! `hybrid` engine is the paper's rocket: sized from its gross mass and gross O/F (docs/model.md
 //! §7; no `[vehicle]` table) and flown coupled with its motor, O/F-controlled or with a constant
 //! swirl number (§11). Quantities may carry units ("656 mm", "260 s"); they are converted to SI
