@@ -88,6 +88,10 @@ pub fn run(args: Args) -> CliResult<()> {
         .case
         .as_ref()
         .ok_or_else(|| CliError::input("case", "a case file is required"))?;
+    let text = std::fs::read_to_string(path).map_err(|e| CliError::io(path, e))?;
+    if hyflight_sim::n2o_case::is_n2o_case(&text) {
+        return crate::cmd_n2o::run(&text, path, &args.out);
+    }
     // The case is checked, and the destination, before anything is fired or written.
     let case = MotorCase::load(path)?;
     output::prepare_dir(&args.out)?;

@@ -25,6 +25,7 @@ macro_rules! out {
 mod cmd_flight;
 mod cmd_identify;
 mod cmd_motor;
+mod cmd_n2o;
 mod cmd_paper;
 mod cmd_rocket;
 mod error;
@@ -65,6 +66,8 @@ enum Command {
     Paper(cmd_paper::Args),
     /// Fit case parameters to facts (Levenberg-Marquardt) and predict held-out facts
     Identify(cmd_identify::Args),
+    /// Check the N2O motor against real firings (K240H, Halcyon, Defiance)
+    Validate(cmd_n2o::ValidateArgs),
 }
 
 fn main() -> ExitCode {
@@ -83,6 +86,7 @@ fn main() -> ExitCode {
         Command::Motor(a) => cmd_motor::run(a),
         Command::Paper(a) => cmd_paper::run(a),
         Command::Identify(a) => cmd_identify::run(a),
+        Command::Validate(a) => cmd_n2o::run_validate(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,7 +1,8 @@
 //! Case files: the TOML schema of a flight (`[vehicle]`, `[engine]`, `[drag]`, `[throttle]`,
 //! `[simulation]`) and its translation into checked SI models.
 //!
-//! `[engine]`'s `type` selects `constant_isp`, `eng_file` or `hybrid` (a tagged enum). A
+//! `[engine]`'s `type` selects `constant_isp`, `eng_file`, `hybrid` or `n2o` (an N2O motor case
+//! file, `motor = "<path>"`, flown at full flow; `crate::n2o_case`) (a tagged enum). A
 //! `hybrid` engine is the paper's rocket: sized from its gross mass and gross O/F (docs/model.md
 //! §7; no `[vehicle]` table) and flown coupled with its motor, O/F-controlled or with a constant
 //! swirl number (§11). Quantities may carry units ("656 mm", "260 s"); they are converted to SI
@@ -15,11 +16,14 @@ use crate::units::{Dim, Quantity};
 use hyflight_flight::cases::APPENDIX_A_K_CD;
 use hyflight_flight::control::{ControlLaw, DEFAULT_DELTA};
 use hyflight_flight::drag::{CdTable, DragModel};
+use hyflight_flight::engine::Engine as _;
 use hyflight_flight::engine::{ConstantIspEngine, MinFlow, ThrustCurveEngine};
 use hyflight_flight::flight::{FlightConfig, Vehicle};
 use hyflight_flight::hybrid_flight::{HybridCase, OfControl};
+use hyflight_flight::n2o_engine::N2oEngine;
 use hyflight_flight::rasp::ThrustCurve;
 use hyflight_flight::sizing::size;
+use hyflight_motor::n2o_motor::N2oMotor;
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
@@ -73,6 +77,9 @@ pub enum EngineSpec {
     /// The paper's hybrid rocket, sized from its gross mass and gross O/F (MODEL.md §7) and
     /// flown coupled with its motor (§11).
     Hybrid(Box<HybridSpec>),
+    /// An N2O hybrid motor case file (path relative to the case file; `hyflight_sim::n2o_case`),
+    /// flown at full flow.
+    N2o { motor: PathBuf },
 }
 
 /// `[engine]` with `type = "constant_isp"`.
@@ -418,6 +425,8 @@ pub enum CaseEngine {
     EngFile(ThrustCurveEngine),
     /// The coupled hybrid flight (sizing → motor → flight).
     Hybrid(Box<HybridCase>),
+    /// An N2O hybrid at full flow.
+    N2o(Box<N2oEngine>),
 }
 
 impl CaseEngine {
@@ -427,6 +436,7 @@ impl CaseEngine {
             CaseEngine::ConstantIsp(_) => "constant_isp",
             CaseEngine::EngFile(_) => "eng_file",
             CaseEngine::Hybrid(_) => "hybrid",
+            CaseEngine::N2o(_) => "n2o",
         }
     }
 }
@@ -563,6 +573,23 @@ pub fn build_case(file: CaseFile, base_dir: &Path) -> SimResult<Case> {
             let min = min_flow.build()?;
             let engine = ConstantIspEngine::new(isp, mdot_max, min, m0 - mf)?;
             (vehicle, CaseEngine::ConstantIsp(engine))
+        }
+        EngineSpec::N2o { motor } => {
+            let (vehicle, _) = plain_vehicle(&file, table)?;
+            let p = base_dir.join(motor);
+            let m = crate::n2o_case::N2oCase::load(&p)?;
+            let engine = N2oEngine::new(N2oMotor::new(m.design.clone())?);
+            let prop = engine.propellant_remaining_kg();
+            if prop >= vehicle.liftoff_mass_kg {
+                return Err(SimError::input(
+                    "vehicle.gross_mass",
+                    format!(
+                        "{} kg must exceed the motor's propellant, {prop} kg",
+                        vehicle.liftoff_mass_kg
+                    ),
+                ));
+            }
+            (vehicle, CaseEngine::N2o(Box::new(engine)))
         }
         EngineSpec::EngFile(EngFileSpec { path, .. }) => {
             let (vehicle, m_final) = plain_vehicle(&file, table)?;

@@ -28,6 +28,8 @@ pub mod case;
 mod error;
 pub mod firing;
 pub mod identify;
+pub mod n2o_case;
+pub mod n2o_validation;
 pub mod output;
 pub mod paper;
 pub mod scenario;
