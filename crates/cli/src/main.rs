@@ -2,6 +2,7 @@
 //!
 //! Every subcommand lives in its own module (`cmd_*.rs`); models live in the library crates.
 
+mod cmd_dispersion;
 mod cmd_flight;
 mod cmd_motor;
 mod cmd_paper;
@@ -42,6 +43,10 @@ enum Command {
     Motor(cmd_motor::Args),
     /// Reproduce the paper's whole campaign (36 flights, Appendix A, Isp shares)
     Paper(cmd_paper::Args),
+    /// Monte Carlo dispersion of a plan: rockets designed on the nominal model, flown on sampled true motors
+    Dispersion(cmd_dispersion::Args),
+    /// Merge the shards of a dispersion (`dispersion --shard I/N`) into one run
+    Merge(cmd_dispersion::MergeArgs),
 }
 
 fn main() -> ExitCode {
@@ -53,6 +58,8 @@ fn main() -> ExitCode {
         Command::Simulate(a) => cmd_flight::run_simulate(a),
         Command::Motor(a) => cmd_motor::run(a),
         Command::Paper(a) => cmd_paper::run(a),
+        Command::Dispersion(a) => cmd_dispersion::run(a),
+        Command::Merge(a) => cmd_dispersion::run_merge(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -17,6 +17,7 @@ use crate::error::{FlightError, FlightResult};
 use crate::sizing::SizedVehicle;
 use hyflight_motor::cstar::CstarEfficiency;
 use hyflight_motor::erosion::ErosionModel;
+use hyflight_motor::regression::RegressionLaw;
 use hyflight_motor::separation::separation_margin;
 use hyflight_motor::{FlowDemand, Motor, MotorDesign, MotorOutput, MotorState, SwirlMode};
 use hyflight_thermo::{Database, Products, Reactant, RocketSystem, Transport};
@@ -68,6 +69,18 @@ pub fn motor_from_sizing(
     swirl: SwirlMode,
     models: &MotorModels,
 ) -> FlightResult<Motor> {
+    motor_from_design(sized, system, swirl, sized.inputs.regression, models)
+}
+
+/// The motor of a sized vehicle with the regression law and models it is fired with (which may
+/// differ from those it was sized with: the true motor of a dispersion's sample).
+pub fn motor_from_design(
+    sized: &SizedVehicle,
+    system: RocketSystem,
+    swirl: SwirlMode,
+    regression: RegressionLaw,
+    models: &MotorModels,
+) -> FlightResult<Motor> {
     let i = &sized.inputs;
     let design = MotorDesign {
         grain_length_m: sized.grain_length_m,
@@ -76,7 +89,7 @@ pub fn motor_from_sizing(
         exit_area_m2: sized.exit_area_m2,
         post_chamber_volume_m3: models.post_chamber_volume_m3,
         mdot_o_max_kg_s: sized.mdot_ox_max_kg_s,
-        regression: i.regression,
+        regression,
         cstar: models.cstar,
         erosion: models.erosion,
         swirl,

@@ -16,9 +16,9 @@ use crate::calibrate::solve_bracketed;
 use crate::drag::{CdTable, DragModel};
 use crate::error::{FlightError, FlightResult};
 use crate::flight::{fly, FlightConfig, FlightOutcome, Vehicle};
-use crate::hybrid::{motor_from_sizing, HybridEngine, MotorModels, MotorSample};
+use crate::hybrid::{motor_from_design, HybridEngine, MotorModels, MotorSample};
 use crate::record::SampleKind;
-use crate::sizing::{size, SizedVehicle, SizingInputs};
+use crate::sizing::{size, RegressionLaw, SizedVehicle, SizingInputs};
 use hyflight_motor::{OfTarget, SwirlMode};
 use hyflight_thermo::RocketSystem;
 
@@ -40,6 +40,38 @@ impl OfControl {
             OfControl::Uncontrolled => "uncontrolled",
         }
     }
+}
+
+/// What an O/F-controlled rocket's controller sets Sg from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum OfControlSource {
+    /// Ideal O/F measurement: Sg from Eq. 34 with the motor's true regression law, aiming at the
+    /// true on-board O/F (the paper's controller; the chamber O/F is always on target).
+    #[default]
+    Feedback,
+    /// Open loop: Sg from Eq. 34 with the design (nominal) regression law, aiming at the design
+    /// O/F (the nominal on-board O/F, constant when the model is right); the chamber O/F drifts
+    /// when the true law differs.
+    Model,
+}
+
+impl OfControlSource {
+    /// The name used in tables and case files.
+    pub fn name(self) -> &'static str {
+        match self {
+            OfControlSource::Feedback => "feedback",
+            OfControlSource::Model => "model",
+        }
+    }
+}
+
+/// The motor actually fired, where it differs from the design model the rocket was sized with
+/// (a dispersion's sample): its true regression law and c*, erosion and chamber models.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MotorPlant {
+    pub regression: RegressionLaw,
+    pub models: MotorModels,
 }
 
 /// Settings of the constant-swirl search of an uncontrolled rocket.
@@ -88,6 +120,12 @@ pub struct HybridCase {
     /// Drag scale k_CD (the Appendix A fit by default).
     pub k_cd: f64,
     pub config: FlightConfig,
+    /// Controlled: what the controller sets Sg from (default: feedback, the paper's).
+    pub of_control_source: OfControlSource,
+    /// The true motor, if it differs from the design model (`sizing.regression`, `models`),
+    /// which then only sizes the rocket and, for `OfControlSource::Model`, sets Sg. `None`: the
+    /// model is the truth.
+    pub plant: Option<MotorPlant>,
 }
 
 impl HybridCase {
@@ -105,6 +143,16 @@ impl HybridCase {
             cd_table: CdTable::default(),
             k_cd,
             config: FlightConfig::default(),
+            of_control_source: OfControlSource::Feedback,
+            plant: None,
+        }
+    }
+
+    /// The motor fired: the plant if one is given, else the design model.
+    pub fn true_motor(&self) -> (RegressionLaw, &MotorModels) {
+        match &self.plant {
+            Some(p) => (p.regression, &p.models),
+            None => (self.sizing.regression, &self.models),
         }
     }
 }
@@ -184,8 +232,9 @@ pub fn fly_hybrid(case: &HybridCase, system: &RocketSystem) -> FlightResult<Hybr
         drag,
     };
     let atmosphere = StandardAtmosphere::new();
+    let (true_law, true_models) = case.true_motor();
     let fly_with = |swirl: SwirlMode| -> FlightResult<(FlightOutcome<MotorSample>, HybridEngine)> {
-        let motor = motor_from_sizing(&sized, system.clone(), swirl, &case.models)?;
+        let motor = motor_from_design(&sized, system.clone(), swirl, true_law, true_models)?;
         let mut engine = HybridEngine::new(motor);
         // The metrics are computed from the record's motor channels: always recorded.
         let config = FlightConfig {
@@ -197,9 +246,16 @@ pub fn fly_hybrid(case: &HybridCase, system: &RocketSystem) -> FlightResult<Hybr
     };
     let (swirl, constant_swirl, flights) = match case.control {
         OfControl::Controlled => (
-            SwirlMode::OfControlled {
-                target: OfTarget::OnBoard,
-                sg_max: case.swirl_max,
+            match case.of_control_source {
+                OfControlSource::Feedback => SwirlMode::OfControlled {
+                    target: OfTarget::OnBoard,
+                    sg_max: case.swirl_max,
+                },
+                OfControlSource::Model => SwirlMode::OfControlledByModel {
+                    target: OfTarget::Fixed(sized.oxidizer_mass_kg / sized.fuel_mass_kg),
+                    sg_max: case.swirl_max,
+                    model: case.sizing.regression,
+                },
             },
             None,
             1,

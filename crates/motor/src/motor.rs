@@ -333,6 +333,10 @@ impl Motor {
             SwirlMode::OfControlled {
                 target: OfTarget::Fixed(of),
                 ..
+            }
+            | SwirlMode::OfControlledByModel {
+                target: OfTarget::Fixed(of),
+                ..
             } => of,
             _ => s.onboard_of(),
         }

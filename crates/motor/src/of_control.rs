@@ -34,6 +34,15 @@ pub enum SwirlMode {
     },
     /// Constant geometric swirl number.
     Constant { sg: f64 },
+    /// O/F-controlled open loop: Sg from Eq. (34) evaluated with the controller's `model`
+    /// regression law (not the motor's own, true law), within [0, `sg_max`]. The total flow asked
+    /// for is still delivered (as for constant swirl); the chamber O/F is whatever the true law
+    /// gives at that Sg, so it drifts from the target when the model is wrong.
+    OfControlledByModel {
+        target: OfTarget,
+        sg_max: Option<f64>,
+        model: RegressionLaw,
+    },
 }
 
 impl SwirlMode {
@@ -50,6 +59,14 @@ impl SwirlMode {
             }
             SwirlMode::Constant { sg } => {
                 non_negative("swirl number", sg)?;
+            }
+            SwirlMode::OfControlledByModel {
+                target,
+                sg_max,
+                model,
+            } => {
+                SwirlMode::OfControlled { target, sg_max }.validate()?;
+                RegressionLaw::new(model.a0_si, model.n1, model.n2)?;
             }
         }
         Ok(())
@@ -98,6 +115,32 @@ pub fn sg_squared_for_of(law: &RegressionLaw, grain: &Grain, mdot_o_kg_s: f64, o
     let base = grain.r_port_m.powf(2.0 * law.n1 - 1.0) * (mdot_o_kg_s / PI).powf(1.0 - law.n1)
         / (2.0 * law.a0_si * grain.density_kg_m3 * grain.length_m * of);
     base.powf(1.0 / law.n2) - 1.0
+}
+
+/// Sg that the controller's `model` law says gives `of` at `mdot_o_kg_s` (Eq. 34), held in
+/// [0, `sg_max`], with the limit it sits on.
+fn model_swirl(
+    model: &RegressionLaw,
+    grain: &Grain,
+    mdot_o_kg_s: f64,
+    of: f64,
+    sg_max: Option<f64>,
+) -> MotorResult<(f64, SwirlLimit)> {
+    let sg2 = sg_squared_for_of(model, grain, mdot_o_kg_s, of);
+    if !sg2.is_finite() {
+        return Err(MotorError::NoSolution {
+            what: "swirl number for O/F control (controller's model)",
+            context: format!("Eq. 34 gave Sg² = {sg2} at oxidizer flow {mdot_o_kg_s} kg/s, O/F {of}"),
+        });
+    }
+    if sg2 < 0.0 {
+        return Ok((0.0, SwirlLimit::Zero));
+    }
+    let sg = sg2.sqrt();
+    match sg_max {
+        Some(max) if sg > max => Ok((max, SwirlLimit::Max)),
+        _ => Ok((sg, SwirlLimit::None)),
+    }
 }
 
 /// Oxidizer flow that, with constant swirl `sg`, gives the total flow `mdot_kg_s`:
@@ -171,6 +214,14 @@ pub fn split_total(
     };
     match *mode {
         SwirlMode::Constant { sg } => constant(sg, SwirlLimit::None),
+        SwirlMode::OfControlledByModel { sg_max, model, .. } => {
+            positive("target O/F", target_of)?;
+            // The oxidizer flow the model expects at the target O/F sets Sg; the true law then
+            // splits the total flow at that Sg.
+            let mo_model = mdot_kg_s * target_of / (1.0 + target_of);
+            let (sg, limit) = model_swirl(&model, grain, mo_model, target_of, sg_max)?;
+            constant(sg, limit)
+        }
         SwirlMode::OfControlled { sg_max, .. } => {
             positive("target O/F", target_of)?;
             let mo = mdot_kg_s * target_of / (1.0 + target_of);
@@ -216,6 +267,10 @@ pub fn split_oxidizer(
     positive("oxidizer mass flow", mdot_o_kg_s)?;
     let (sg, limit) = match *mode {
         SwirlMode::Constant { sg } => (sg, SwirlLimit::None),
+        SwirlMode::OfControlledByModel { sg_max, model, .. } => {
+            positive("target O/F", target_of)?;
+            model_swirl(&model, grain, mdot_o_kg_s, target_of, sg_max)?
+        }
         SwirlMode::OfControlled { sg_max, .. } => {
             positive("target O/F", target_of)?;
             let sg2 = sg_squared_for_of(law, grain, mdot_o_kg_s, target_of);
@@ -287,6 +342,41 @@ mod tests {
         assert_eq!(s.limit, SwirlLimit::Zero);
         assert_eq!(s.sg, 0.0);
         assert!((s.mdot_kg_s() / 10.0 - 1.0).abs() < 1e-13);
+    }
+
+    /// With the true law as its model, the open-loop controller is Eq. 34 itself; with a model
+    /// whose a0 is 10 % low it asks for more swirl, and the true (nominal) law then burns more
+    /// fuel than the target: O/F below the target, by the ratio of the regression rates.
+    #[test]
+    fn model_control_equals_eq34_with_the_true_law_and_drifts_with_a_wrong_one() {
+        let (law, grain) = setup();
+        let of = 1.9;
+        let exact = SwirlMode::OfControlled {
+            target: OfTarget::Fixed(of),
+            sg_max: None,
+        };
+        let same = SwirlMode::OfControlledByModel {
+            target: OfTarget::Fixed(of),
+            sg_max: None,
+            model: law,
+        };
+        let a = split_total(&law, &grain, 10.0, &exact, of, None).unwrap();
+        let b = split_total(&law, &grain, 10.0, &same, of, None).unwrap();
+        assert!((a.sg - b.sg).abs() < 1e-12 && (b.of() / of - 1.0).abs() < 1e-12);
+        let low = RegressionLaw {
+            a0_si: 0.9 * law.a0_si,
+            ..law
+        };
+        let wrong = SwirlMode::OfControlledByModel {
+            target: OfTarget::Fixed(of),
+            sg_max: None,
+            model: low,
+        };
+        let c = split_oxidizer(&law, &grain, 5.0, &wrong, of).unwrap();
+        assert!(c.sg > a.sg);
+        assert!((c.of() / of - 0.9).abs() < 1e-12, "{}", c.of());
+        let t = split_total(&law, &grain, 10.0, &wrong, of, None).unwrap();
+        assert!((t.mdot_kg_s() / 10.0 - 1.0).abs() < 1e-13 && t.of() < of);
     }
 
     #[test]

@@ -17,7 +17,7 @@ use hyflight_flight::control::{ControlLaw, DEFAULT_DELTA};
 use hyflight_flight::drag::{CdTable, DragModel};
 use hyflight_flight::engine::{ConstantIspEngine, MinFlow, ThrustCurveEngine};
 use hyflight_flight::flight::{FlightConfig, Vehicle};
-use hyflight_flight::hybrid_flight::{HybridCase, OfControl};
+use hyflight_flight::hybrid_flight::{HybridCase, OfControl, OfControlSource};
 use hyflight_flight::rasp::ThrustCurve;
 use hyflight_flight::sizing::size;
 use serde::Deserialize;
@@ -127,6 +127,11 @@ pub struct HybridSpec {
     /// Controlled: an upper limit of the injector's Sg (absent: none).
     #[serde(default)]
     pub swirl_max: Option<f64>,
+    /// Controlled: what Sg is set from — "feedback" (ideal O/F measurement, Eq. 34 with the true
+    /// regression law; the default and the paper's) or "model" (open loop: Eq. 34 with the
+    /// design's nominal law, aiming at the design O/F).
+    #[serde(default)]
+    pub of_control: Option<String>,
     /// Post-combustion chamber volume, m³ (0 in the paper's conceptual design).
     #[serde(default)]
     pub post_chamber_volume: Option<Quantity>,
@@ -659,6 +664,24 @@ fn hybrid_case(
             ))
         }
         _ => {}
+    }
+    if let Some(src) = &h.of_control {
+        if control != OfControl::Controlled {
+            return Err(SimError::input(
+                "engine.of_control",
+                format!("'{src}': the O/F controller's source is for control = \"controlled\""),
+            ));
+        }
+        case.of_control_source = match src.as_str() {
+            "feedback" => OfControlSource::Feedback,
+            "model" => OfControlSource::Model,
+            other => {
+                return Err(SimError::input(
+                    "engine.of_control",
+                    format!("'{other}' is not an O/F control source: expected \"feedback\" (ideal O/F measurement) or \"model\" (open loop on the nominal regression law)"),
+                ))
+            }
+        };
     }
     if let Some(sg) = h.swirl {
         case.constant_swirl = Some(non_negative("engine.swirl", sg, "")?);

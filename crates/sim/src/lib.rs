@@ -25,6 +25,7 @@
 
 pub mod campaign;
 pub mod case;
+pub mod dispersion;
 mod error;
 pub mod output;
 pub mod paper;

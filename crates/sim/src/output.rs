@@ -42,6 +42,57 @@ pub fn write_atomic(
     })
 }
 
+/// A file being written in pieces (a streamed table): the data goes to a temporary file beside
+/// `path`, which [`AtomicTarget::commit`] renames over `path` once complete; dropped without a
+/// commit (an error, a panic), the temporary file is removed and `path` is left as it was.
+#[derive(Debug)]
+pub struct AtomicTarget {
+    tmp: PathBuf,
+    path: PathBuf,
+    committed: bool,
+}
+
+impl AtomicTarget {
+    /// Start writing `path`: the target and the buffered writer of its temporary file.
+    pub fn create(path: &Path) -> SimResult<(AtomicTarget, BufWriter<File>)> {
+        let tmp = temp_path(path);
+        let file = File::create(&tmp).map_err(|e| SimError::io(path, e))?;
+        Ok((
+            AtomicTarget {
+                tmp,
+                path: path.to_path_buf(),
+                committed: false,
+            },
+            BufWriter::with_capacity(1 << 16, file),
+        ))
+    }
+
+    /// The file's final path.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Flush `w` (the writer [`AtomicTarget::create`] gave), sync and rename over the target.
+    pub fn commit(mut self, w: BufWriter<File>) -> SimResult<()> {
+        let r = (|| {
+            let file = w.into_inner().map_err(|e| e.into_error())?;
+            file.sync_data()?;
+            std::fs::rename(&self.tmp, &self.path)
+        })();
+        r.map_err(|e| SimError::io(&self.path, e))?;
+        self.committed = true;
+        Ok(())
+    }
+}
+
+impl Drop for AtomicTarget {
+    fn drop(&mut self) {
+        if !self.committed {
+            let _ = std::fs::remove_file(&self.tmp);
+        }
+    }
+}
+
 /// [`write_atomic`] of a text.
 pub fn write_text(path: &Path, text: &str) -> SimResult<()> {
     write_atomic(path, |w| w.write_all(text.as_bytes()))
@@ -146,6 +197,23 @@ mod tests {
         assert_eq!(std::fs::read_dir(&d).unwrap().count(), 1);
         write_text(&p, "new\n").unwrap();
         assert_eq!(std::fs::read_to_string(&p).unwrap(), "new\n");
+    }
+
+    /// A streamed file appears only on commit; an abandoned one leaves nothing.
+    #[test]
+    fn atomic_target_is_whole_or_absent() {
+        let d = tmpdir("target");
+        let p = d.join("samples.csv");
+        let (t, mut w) = AtomicTarget::create(&p).unwrap();
+        w.write_all(b"a,b\n").unwrap();
+        assert!(!p.exists());
+        t.commit(w).unwrap();
+        assert_eq!(std::fs::read_to_string(&p).unwrap(), "a,b\n");
+        let (t, mut w) = AtomicTarget::create(&p).unwrap();
+        w.write_all(b"partial").unwrap();
+        drop((t, w));
+        assert_eq!(std::fs::read_to_string(&p).unwrap(), "a,b\n");
+        assert_eq!(std::fs::read_dir(&d).unwrap().count(), 1);
     }
 
     /// Names are never paths.
