@@ -85,10 +85,16 @@ pub fn run(a: Args) -> CliResult<()> {
         .map(|s| parse_fraction("--until-ci", s))
         .transpose()?;
     if a.threads == Some(0) {
-        return Err(CliError::input("--threads", "0 is out of range: must be >= 1"));
+        return Err(CliError::input(
+            "--threads",
+            "0 is out of range: must be >= 1",
+        ));
     }
     if a.samples == Some(0) {
-        return Err(CliError::input("--samples", "0 is out of range: must be >= 1"));
+        return Err(CliError::input(
+            "--samples",
+            "0 is out of range: must be >= 1",
+        ));
     }
     let mut plan = Plan::load(&a.plan)?;
     if let Some(n) = a.samples {
@@ -203,7 +209,10 @@ pub fn run_merge(a: MergeArgs) -> CliResult<()> {
         if s.canonicalize().ok() == a.out.canonicalize().ok() {
             return Err(CliError::input(
                 "--out",
-                format!("{} is also a shard folder: merge into another folder", a.out.display()),
+                format!(
+                    "{} is also a shard folder: merge into another folder",
+                    a.out.display()
+                ),
             ));
         }
     }
@@ -250,12 +259,19 @@ fn values(r: &RunResult, c: usize, o: usize) -> Vec<f64> {
 fn distribution_panels(r: &RunResult, o: &str, label: &str, scale: f64) -> [Panel; 2] {
     let k = output_index(o);
     let all: Vec<Vec<f64>> = (0..r.meta.cases.len()).map(|c| values(r, c, k)).collect();
-    let (lo, hi) = all.iter().flatten().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
-        (a.min(v), b.max(v))
-    });
+    let (lo, hi) = all
+        .iter()
+        .flatten()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
     let n_max = all.iter().map(Vec::len).max().unwrap_or(0);
     let bins = ((n_max as f64).sqrt().round() as usize).clamp(10, 50);
-    let (lo, hi) = if hi > lo { (lo, hi) } else { (lo - 1.0, hi + 1.0) };
+    let (lo, hi) = if hi > lo {
+        (lo, hi)
+    } else {
+        (lo - 1.0, hi + 1.0)
+    };
     let mut hist = Panel::new(format!("{label}: histogram"), label, "probability density");
     let mut cdf = Panel::new(format!("{label}: CDF"), label, "P(X ≤ x)");
     for (c, v) in all.iter().enumerate() {
@@ -281,9 +297,19 @@ fn write_figures_and_report(dir: &Path, r: &RunResult) -> CliResult<()> {
     let stats = r.stats.as_ref().expect("a whole run");
     let fig = dir.join("figures");
     let [h, c] = distribution_panels(r, "apogee_m", "apogee [km]", 1e-3);
-    write_figure(&fig.join("apogee"), "Apogee: every case on the same sampled motors", &[h, c], 2)?;
+    write_figure(
+        &fig.join("apogee"),
+        "Apogee: every case on the same sampled motors",
+        &[h, c],
+        2,
+    )?;
     let [h, c] = distribution_panels(r, "isp_avg_s", "average Isp [s]", 1.0);
-    write_figure(&fig.join("isp"), "Average Isp: every case on the same sampled motors", &[h, c], 2)?;
+    write_figure(
+        &fig.join("isp"),
+        "Average Isp: every case on the same sampled motors",
+        &[h, c],
+        2,
+    )?;
     // Residuals and O/F range against the first dispersed parameter (a0 in the study).
     let paths: Vec<String> = r
         .meta
@@ -295,11 +321,10 @@ fn write_figures_and_report(dir: &Path, r: &RunResult) -> CliResult<()> {
                 .collect()
         })
         .unwrap_or_default();
-    let against = paths.iter().position(|p| p == "engine.regression.a0").or(if paths.is_empty() {
-        None
-    } else {
-        Some(0)
-    });
+    let against = paths
+        .iter()
+        .position(|p| p == "engine.regression.a0")
+        .or(if paths.is_empty() { None } else { Some(0) });
     let mut figures = vec![
         ("apogee", "Apogee histogram and CDF"),
         ("isp", "Average Isp histogram and CDF"),
@@ -308,8 +333,16 @@ fn write_figures_and_report(dir: &Path, r: &RunResult) -> CliResult<()> {
         let x = &paths[k];
         let mut panels = Vec::new();
         for (o, title, scale) in [
-            ("residual_oxidizer_fraction", "oxidizer left at burn-out [% of load]", 100.0),
-            ("residual_fuel_fraction", "fuel left at burn-out [% of load]", 100.0),
+            (
+                "residual_oxidizer_fraction",
+                "oxidizer left at burn-out [% of load]",
+                100.0,
+            ),
+            (
+                "residual_fuel_fraction",
+                "fuel left at burn-out [% of load]",
+                100.0,
+            ),
             ("of_min", "minimum chamber O/F", 1.0),
             ("of_max", "maximum chamber O/F", 1.0),
         ] {
@@ -328,7 +361,10 @@ fn write_figures_and_report(dir: &Path, r: &RunResult) -> CliResult<()> {
             &panels,
             2,
         )?;
-        figures.push(("residuals_vs_parameter", "Residual propellant and O/F range against the dispersed parameter"));
+        figures.push((
+            "residuals_vs_parameter",
+            "Residual propellant and O/F range against the dispersed parameter",
+        ));
     }
     // Convergence of the mean apogee with the sample count.
     let k = output_index("apogee_m");
@@ -356,8 +392,16 @@ fn write_figures_and_report(dir: &Path, r: &RunResult) -> CliResult<()> {
         mean_p = mean_p.with(r.meta.cases[c].clone(), m);
         hw_p = hw_p.with(r.meta.cases[c].clone(), h);
     }
-    write_figure(&fig.join("convergence"), "Convergence with the sample count", &[mean_p, hw_p], 2)?;
-    figures.push(("convergence", "Convergence of the mean apogee with the sample count"));
+    write_figure(
+        &fig.join("convergence"),
+        "Convergence with the sample count",
+        &[mean_p, hw_p],
+        2,
+    )?;
+    figures.push((
+        "convergence",
+        "Convergence of the mean apogee with the sample count",
+    ));
     output::write_text(&dir.join("report.md"), &report(r, stats, &figures))?;
     Ok(())
 }
@@ -388,11 +432,21 @@ const TABLE: [(&str, &str, f64, usize); 9] = [
     ("apogee_m", "apogee [km]", 1e-3, 2),
     ("isp_avg_s", "average Isp [s]", 1.0, 2),
     ("burn_time_s", "burn time [s]", 1.0, 2),
-    ("residual_oxidizer_fraction", "oxidizer left [% of load]", 100.0, 2),
+    (
+        "residual_oxidizer_fraction",
+        "oxidizer left [% of load]",
+        100.0,
+        2,
+    ),
     ("residual_fuel_fraction", "fuel left [% of load]", 100.0, 2),
     ("of_min", "O/F min", 1.0, 3),
     ("of_max", "O/F max", 1.0, 3),
-    ("throat_area_growth_final", "throat-area growth [%]", 100.0, 2),
+    (
+        "throat_area_growth_final",
+        "throat-area growth [%]",
+        100.0,
+        2,
+    ),
     ("max_q_Pa", "max dynamic pressure [kPa]", 1e-3, 1),
 ];
 
@@ -437,7 +491,9 @@ fn report(r: &RunResult, s: &Stats, figures: &[(&str, &str)]) -> String {
             n.case,
             n.control,
             n.of_control.as_deref().unwrap_or("—"),
-            n.constant_swirl.map(|s| format!("{s:.4}")).unwrap_or("—".into()),
+            n.constant_swirl
+                .map(|s| format!("{s:.4}"))
+                .unwrap_or("—".into()),
             n.apogee_m * 1e-3,
             n.isp_avg_s
         );

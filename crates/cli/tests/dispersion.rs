@@ -70,12 +70,28 @@ fn shards_merged_equal_the_single_run_byte_for_byte() {
     let p = plan(&d);
     let ps = p.to_str().unwrap();
     let single = d.join("single");
-    ok(&["dispersion", ps, "--out", single.to_str().unwrap(), "--threads", "1"]);
+    ok(&[
+        "dispersion",
+        ps,
+        "--out",
+        single.to_str().unwrap(),
+        "--threads",
+        "1",
+    ]);
     let mut shard_dirs = Vec::new();
     for i in 0..3 {
         let s = d.join(format!("shard{i}"));
         let flag = format!("{i}/3");
-        ok(&["dispersion", ps, "--out", s.to_str().unwrap(), "--threads", "2", "--shard", &flag]);
+        ok(&[
+            "dispersion",
+            ps,
+            "--out",
+            s.to_str().unwrap(),
+            "--threads",
+            "2",
+            "--shard",
+            &flag,
+        ]);
         assert!(s.join("shard.json").exists() && !s.join("stats.json").exists());
         shard_dirs.push(s);
     }
@@ -94,7 +110,11 @@ fn shards_merged_equal_the_single_run_byte_for_byte() {
     }
     // 6 samples × 2 cases, and the paired cases flew the same a0 on each sample.
     let csv = String::from_utf8(read(single.join("samples.csv"))).unwrap();
-    let rows: Vec<Vec<&str>> = csv.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    let rows: Vec<Vec<&str>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
     assert_eq!(rows.len(), 12);
     for pair in rows.chunks(2) {
         assert_eq!(pair[0][0], pair[1][0]);
@@ -105,10 +125,27 @@ fn shards_merged_equal_the_single_run_byte_for_byte() {
     assert!(a0.windows(2).any(|w| w[0] != w[1]), "a0 is dispersed");
     // A different seed gives different samples.
     let other = d.join("other");
-    ok(&["dispersion", ps, "--out", other.to_str().unwrap(), "--seed", "12", "--samples", "2"]);
+    ok(&[
+        "dispersion",
+        ps,
+        "--out",
+        other.to_str().unwrap(),
+        "--seed",
+        "12",
+        "--samples",
+        "2",
+    ]);
     let csv2 = String::from_utf8(read(other.join("samples.csv"))).unwrap();
-    assert_ne!(csv2.lines().nth(1).unwrap().split(',').nth(3), rows[0].get(3).copied());
-    for f in ["apogee.png", "isp.png", "residuals_vs_parameter.png", "convergence.png"] {
+    assert_ne!(
+        csv2.lines().nth(1).unwrap().split(',').nth(3),
+        rows[0].get(3).copied()
+    );
+    for f in [
+        "apogee.png",
+        "isp.png",
+        "residuals_vs_parameter.png",
+        "convergence.png",
+    ] {
         assert!(single.join("figures").join(f).exists(), "{f}");
     }
 }
@@ -119,17 +156,53 @@ fn merging_shards_of_different_seeds_or_a_missing_shard_is_refused() {
     let p = plan(&d);
     let ps = p.to_str().unwrap();
     let (a, b) = (d.join("a"), d.join("b"));
-    ok(&["dispersion", ps, "--out", a.to_str().unwrap(), "--samples", "2", "--shard", "0/2"]);
-    ok(&["dispersion", ps, "--out", b.to_str().unwrap(), "--samples", "2", "--shard", "1/2", "--seed", "5"]);
+    ok(&[
+        "dispersion",
+        ps,
+        "--out",
+        a.to_str().unwrap(),
+        "--samples",
+        "2",
+        "--shard",
+        "0/2",
+    ]);
+    ok(&[
+        "dispersion",
+        ps,
+        "--out",
+        b.to_str().unwrap(),
+        "--samples",
+        "2",
+        "--shard",
+        "1/2",
+        "--seed",
+        "5",
+    ]);
     let m = d.join("m");
-    let o = hyflight(&["merge", "--out", m.to_str().unwrap(), a.to_str().unwrap(), b.to_str().unwrap()]);
+    let o = hyflight(&[
+        "merge",
+        "--out",
+        m.to_str().unwrap(),
+        a.to_str().unwrap(),
+        b.to_str().unwrap(),
+    ]);
     let e = String::from_utf8_lossy(&o.stderr);
     assert!(!o.status.success() && e.contains("seed"), "{e}");
     assert!(!m.join("stats.json").exists());
     let o = hyflight(&["merge", "--out", m.to_str().unwrap(), a.to_str().unwrap()]);
     let e = String::from_utf8_lossy(&o.stderr);
-    assert!(!o.status.success() && e.contains("shard 1/2 is missing"), "{e}");
-    let o = hyflight(&["dispersion", ps, "--out", m.to_str().unwrap(), "--shard", "4/4"]);
+    assert!(
+        !o.status.success() && e.contains("shard 1/2 is missing"),
+        "{e}"
+    );
+    let o = hyflight(&[
+        "dispersion",
+        ps,
+        "--out",
+        m.to_str().unwrap(),
+        "--shard",
+        "4/4",
+    ]);
     let e = String::from_utf8_lossy(&o.stderr);
     assert!(!o.status.success() && e.contains("--shard"), "{e}");
 }
@@ -149,9 +222,13 @@ fn a_failed_sample_is_kept_and_counted() {
     )
     .unwrap();
     let out = d.join("out");
-    ok(&["dispersion", p.to_str().unwrap(), "--out", out.to_str().unwrap()]);
-    let stats: serde_json::Value =
-        serde_json::from_slice(&read(out.join("stats.json"))).unwrap();
+    ok(&[
+        "dispersion",
+        p.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let stats: serde_json::Value = serde_json::from_slice(&read(out.join("stats.json"))).unwrap();
     let c = &stats["stats"]["cases"][0];
     let failures = c["failures"].as_u64().unwrap();
     assert_eq!(c["samples"].as_u64(), Some(6));

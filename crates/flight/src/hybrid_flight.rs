@@ -43,16 +43,19 @@ impl OfControl {
 }
 
 /// What an O/F-controlled rocket's controller sets Sg from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum OfControlSource {
     /// Ideal O/F measurement: Sg from Eq. 34 with the motor's true regression law, aiming at the
     /// true on-board O/F (the paper's controller; the chamber O/F is always on target).
     #[default]
     Feedback,
-    /// Open loop: Sg from Eq. 34 with the design (nominal) regression law, aiming at the design
-    /// O/F (the nominal on-board O/F, constant when the model is right); the chamber O/F drifts
-    /// when the true law differs.
+    /// Open loop on O/F: Sg from Eq. 34 with the design (nominal) regression law, at the port
+    /// radius and on-board O/F of the true state (the propellants are gauged, the chamber O/F is
+    /// not measured); the chamber O/F is off target when the true law differs, and the on-board
+    /// O/F drifts. Identical to `Feedback` when the model is true.
     Model,
 }
 
@@ -252,7 +255,7 @@ pub fn fly_hybrid(case: &HybridCase, system: &RocketSystem) -> FlightResult<Hybr
                     sg_max: case.swirl_max,
                 },
                 OfControlSource::Model => SwirlMode::OfControlledByModel {
-                    target: OfTarget::Fixed(sized.oxidizer_mass_kg / sized.fuel_mass_kg),
+                    target: OfTarget::OnBoard,
                     sg_max: case.swirl_max,
                     model: case.sizing.regression,
                 },

@@ -130,7 +130,9 @@ fn model_swirl(
     if !sg2.is_finite() {
         return Err(MotorError::NoSolution {
             what: "swirl number for O/F control (controller's model)",
-            context: format!("Eq. 34 gave Sg² = {sg2} at oxidizer flow {mdot_o_kg_s} kg/s, O/F {of}"),
+            context: format!(
+                "Eq. 34 gave Sg² = {sg2} at oxidizer flow {mdot_o_kg_s} kg/s, O/F {of}"
+            ),
         });
     }
     if sg2 < 0.0 {

@@ -38,12 +38,18 @@ fn a_path_that_names_no_numeric_field_is_an_error_naming_it() {
         "nofield",
         "[[parameter]]\npath = \"engine.regression.a9\"\ndistribution = \"normal\"\nsd = 0.01\n",
     );
-    assert!(e.contains("parameter[0].path") && e.contains("engine.regression.a9"), "{e}");
+    assert!(
+        e.contains("parameter[0].path") && e.contains("engine.regression.a9"),
+        "{e}"
+    );
     let e = err(
         "string",
         "[[parameter]]\npath = \"engine.control\"\ndistribution = \"normal\"\nsd = 0.01\n",
     );
-    assert!(e.contains("parameter[0].path") && e.contains("engine.control"), "{e}");
+    assert!(
+        e.contains("parameter[0].path") && e.contains("engine.control"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -59,13 +65,29 @@ fn a_correlation_matrix_that_is_not_spd_is_an_error() {
     let two = format!(
         "{A0}relative_sd = 0.1\n[[parameter]]\npath = \"engine.regression.n1\"\ndistribution = \"normal\"\nsd = 0.01\n"
     );
-    let e = err("nonspd", &format!("correlation = [[1.0, 1.5], [1.5, 1.0]]\n{two}"));
+    let e = err(
+        "nonspd",
+        &format!("correlation = [[1.0, 1.5], [1.5, 1.0]]\n{two}"),
+    );
     assert!(e.contains("correlation") && e.contains("[-1, 1]"), "{e}");
-    let e = err("singular", &format!("correlation = [[1.0, 1.0], [1.0, 1.0]]\n{two}"));
-    assert!(e.contains("correlation") && e.contains("positive definite"), "{e}");
-    let e = err("asym", &format!("correlation = [[1.0, 0.2], [0.3, 1.0]]\n{two}"));
+    let e = err(
+        "singular",
+        &format!("correlation = [[1.0, 1.0], [1.0, 1.0]]\n{two}"),
+    );
+    assert!(
+        e.contains("correlation") && e.contains("positive definite"),
+        "{e}"
+    );
+    let e = err(
+        "asym",
+        &format!("correlation = [[1.0, 0.2], [0.3, 1.0]]\n{two}"),
+    );
     assert!(e.contains("correlation") && e.contains("symmetric"), "{e}");
-    assert!(Plan::load(plan("spd", &format!("correlation = [[1.0, 0.3], [0.3, 1.0]]\n{two}"))).is_ok());
+    assert!(Plan::load(plan(
+        "spd",
+        &format!("correlation = [[1.0, 0.3], [0.3, 1.0]]\n{two}")
+    ))
+    .is_ok());
 }
 
 #[test]
@@ -92,7 +114,10 @@ fn nominal_values_are_the_effective_ones() {
     let s = &p.scenarios[0];
     let a0 = nominal_value(s, "engine.regression.a0").unwrap();
     assert!((a0 - (-2.22f64).exp()).abs() < 1e-12, "{a0}");
-    assert_eq!(nominal_value(s, "engine.erosion.wall_temperature"), Some(3000.0));
+    assert_eq!(
+        nominal_value(s, "engine.erosion.wall_temperature"),
+        Some(3000.0)
+    );
     assert_eq!(nominal_value(s, "engine.of"), Some(1.9));
     assert!(nominal_value(s, "engine.regression.a9").is_none());
 }
@@ -126,6 +151,10 @@ fn regress_zero_spread_reproduces_the_nominal_flight() {
         let r = d.fly_sample(c, 0);
         let o = r.outputs.unwrap_or_else(|| panic!("{:?}", r.error));
         let nominal = d.nominal[c].apogee_m;
-        assert!((o[0] / nominal - 1.0).abs() < 1e-9, "case {c}: {} vs {nominal}", o[0]);
+        assert!(
+            (o[0] / nominal - 1.0).abs() < 1e-9,
+            "case {c}: {} vs {nominal}",
+            o[0]
+        );
     }
 }

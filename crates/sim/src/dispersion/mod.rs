@@ -213,13 +213,12 @@ impl Dispersion {
     /// The dispersed values of `sample` for case `c`, in parameter order.
     pub fn sample_values(&self, c: usize, sample: u64) -> Vec<f64> {
         let p = &self.plan;
-        let z = sampling::sample_normals(
-            p.seed,
-            sample,
-            p.parameters.len(),
-            p.cholesky.as_deref(),
-        );
-        p.dists[c].iter().zip(&z).map(|(d, &z)| d.value(z)).collect()
+        let z = sampling::sample_normals(p.seed, sample, p.parameters.len(), p.cholesky.as_deref());
+        p.dists[c]
+            .iter()
+            .zip(&z)
+            .map(|(d, &z)| d.value(z))
+            .collect()
     }
 
     /// The coupled case that sample `sample` of case `c` flies: the dispersed case file is the
@@ -377,7 +376,8 @@ impl Dispersion {
         let mut s = start;
         while s < end {
             let e = (s + self.plan.batch).min(end);
-            let jobs: Vec<(u64, usize)> = (s..e).flat_map(|i| (0..nc).map(move |c| (i, c))).collect();
+            let jobs: Vec<(u64, usize)> =
+                (s..e).flat_map(|i| (0..nc).map(move |c| (i, c))).collect();
             let batch: Vec<SampleRow> = jobs
                 .par_iter()
                 .map(|&(i, c)| {
@@ -441,7 +441,10 @@ fn table_meta(meta: &RunMeta) -> TableMeta {
         parquet_metadata: vec![
             ("hyflight.plan_sha256".into(), meta.plan_sha256.clone()),
             ("hyflight.seed".into(), meta.seed.to_string()),
-            ("hyflight.samples_planned".into(), meta.samples_planned.to_string()),
+            (
+                "hyflight.samples_planned".into(),
+                meta.samples_planned.to_string(),
+            ),
         ],
     }
 }
@@ -487,14 +490,20 @@ fn write_stats(dir: &Path, meta: &RunMeta, stats: &Stats) -> SimResult<()> {
 /// samples.parquet and stats.json as a single run of the plan.
 pub fn merge(shards: &[PathBuf], dir: &Path) -> SimResult<RunResult> {
     if shards.is_empty() {
-        return Err(SimError::input("SHARD_DIR", "give at least one shard folder"));
+        return Err(SimError::input(
+            "SHARD_DIR",
+            "give at least one shard folder",
+        ));
     }
     let mut metas: Vec<(PathBuf, RunMeta)> = Vec::new();
     for d in shards {
         let p = d.join("shard.json");
         let text = std::fs::read_to_string(&p).map_err(|e| SimError::io(&p, e))?;
         let m: RunMeta = serde_json::from_str(&text).map_err(|e| {
-            SimError::input(p.display().to_string(), format!("is not a shard's shard.json: {e}"))
+            SimError::input(
+                p.display().to_string(),
+                format!("is not a shard's shard.json: {e}"),
+            )
         })?;
         if m.shard.is_none() {
             return Err(SimError::input(
@@ -518,10 +527,18 @@ pub fn merge(shards: &[PathBuf], dir: &Path) -> SimResult<RunResult> {
             )
         };
         if m.plan_sha256 != m0.plan_sha256 {
-            return Err(differ("plans (plan_sha256)", m0.plan_sha256.clone(), m.plan_sha256.clone()));
+            return Err(differ(
+                "plans (plan_sha256)",
+                m0.plan_sha256.clone(),
+                m.plan_sha256.clone(),
+            ));
         }
         if m.seed != m0.seed {
-            return Err(differ("seeds (--seed)", m0.seed.to_string(), m.seed.to_string()));
+            return Err(differ(
+                "seeds (--seed)",
+                m0.seed.to_string(),
+                m.seed.to_string(),
+            ));
         }
         if m.samples_planned != m0.samples_planned {
             return Err(differ(
@@ -532,10 +549,18 @@ pub fn merge(shards: &[PathBuf], dir: &Path) -> SimResult<RunResult> {
         }
         let s = m.shard.expect("checked");
         if s.count != s0.count {
-            return Err(differ("shard counts (--shard I/N)", s0.count.to_string(), s.count.to_string()));
+            return Err(differ(
+                "shard counts (--shard I/N)",
+                s0.count.to_string(),
+                s.count.to_string(),
+            ));
         }
         if m.hyflight_version != m0.hyflight_version {
-            return Err(differ("versions", m0.hyflight_version.clone(), m.hyflight_version.clone()));
+            return Err(differ(
+                "versions",
+                m0.hyflight_version.clone(),
+                m.hyflight_version.clone(),
+            ));
         }
     }
     let mut order: Vec<usize> = (0..metas.len()).collect();
@@ -587,7 +612,9 @@ pub fn merge(shards: &[PathBuf], dir: &Path) -> SimResult<RunResult> {
     w.finish()?;
     let stats = Stats::compute(&rows, &meta.cases);
     write_stats(dir, &meta, &stats)?;
-    debug_assert!(rows.iter().all(|r| r.outputs.is_none_or(|o| o.len() == N_OUT)));
+    debug_assert!(rows
+        .iter()
+        .all(|r| r.outputs.is_none_or(|o| o.len() == N_OUT)));
     Ok(RunResult {
         meta,
         rows,

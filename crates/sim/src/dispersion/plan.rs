@@ -109,11 +109,24 @@ pub struct Parameter {
 /// A parameter's distribution about one case's nominal value, ready to invert.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Dist {
-    Normal { mean: f64, sd: f64 },
+    Normal {
+        mean: f64,
+        sd: f64,
+    },
     /// ln x ~ N(mu, sigma).
-    Lognormal { mu: f64, sigma: f64 },
-    Uniform { low: f64, high: f64 },
-    Triangular { low: f64, mode: f64, high: f64 },
+    Lognormal {
+        mu: f64,
+        sigma: f64,
+    },
+    Uniform {
+        low: f64,
+        high: f64,
+    },
+    Triangular {
+        low: f64,
+        mode: f64,
+        high: f64,
+    },
 }
 
 impl Dist {
@@ -200,7 +213,8 @@ impl CaseDist {
             Some((f_lo, f_hi)) => {
                 let u = f_lo + (f_hi - f_lo) * normal_cdf(z);
                 // u is inside (F(min), F(max)) up to rounding: keep it in (0, 1).
-                self.dist.quantile(u.clamp(f64::MIN_POSITIVE, 1.0 - f64::EPSILON))
+                self.dist
+                    .quantile(u.clamp(f64::MIN_POSITIVE, 1.0 - f64::EPSILON))
             }
         }
     }
@@ -246,14 +260,23 @@ impl Plan {
         let wrap = |e: SimError| e.in_file(path);
         let base = path.parent().unwrap_or(Path::new("."));
         if file.cases.is_empty() {
-            return Err(wrap(SimError::input("cases", "needs at least one case file")));
+            return Err(wrap(SimError::input(
+                "cases",
+                "needs at least one case file",
+            )));
         }
         if file.samples == 0 {
-            return Err(wrap(SimError::input("samples", "0 is out of range: must be >= 1")));
+            return Err(wrap(SimError::input(
+                "samples",
+                "0 is out of range: must be >= 1",
+            )));
         }
         let batch = file.batch.unwrap_or(100);
         if batch == 0 {
-            return Err(wrap(SimError::input("batch", "0 is out of range: must be >= 1")));
+            return Err(wrap(SimError::input(
+                "batch",
+                "0 is out of range: must be >= 1",
+            )));
         }
         let mut hasher = Sha256::new();
         hasher.update(text.as_bytes());
@@ -272,7 +295,10 @@ impl Plan {
             if !matches!(s.case().engine, CaseEngine::Hybrid(_)) {
                 return Err(wrap(SimError::input(
                     format!("cases[{i}]"),
-                    format!("{} is not a hybrid rocket ([engine] type = \"hybrid\")", p.display()),
+                    format!(
+                        "{} is not a hybrid rocket ([engine] type = \"hybrid\")",
+                        p.display()
+                    ),
                 )));
             }
             hasher.update(s.toml().as_bytes());
@@ -344,7 +370,10 @@ impl Plan {
 
     /// The case names, in plan order.
     pub fn case_names(&self) -> Vec<String> {
-        self.scenarios.iter().map(|s| s.name().to_string()).collect()
+        self.scenarios
+            .iter()
+            .map(|s| s.name().to_string())
+            .collect()
     }
 
     /// The parameter paths, in plan order.
@@ -372,7 +401,10 @@ fn parameter(i: usize, pf: &ParameterFile) -> SimResult<Parameter> {
             if !(v.is_finite() && v >= 0.0) {
                 return Err(SimError::input(
                     f(k),
-                    format!("{v} is out of range: a standard deviation must be >= 0 ({})", pf.path),
+                    format!(
+                        "{v} is out of range: a standard deviation must be >= 0 ({})",
+                        pf.path
+                    ),
                 ));
             }
         }
@@ -380,11 +412,16 @@ fn parameter(i: usize, pf: &ParameterFile) -> SimResult<Parameter> {
     let spread = match (pf.sd, pf.relative_sd, pf.low, pf.high) {
         (Some(sd), None, None, None) => Spread::Absolute(sd),
         (None, Some(r), None, None) => Spread::Relative(r),
-        (None, None, Some(low), Some(high)) if matches!(family, Family::Uniform | Family::Triangular) => {
+        (None, None, Some(low), Some(high))
+            if matches!(family, Family::Uniform | Family::Triangular) =>
+        {
             if !(low.is_finite() && high.is_finite() && low < high) {
                 return Err(SimError::input(
                     f("low"),
-                    format!("[{low}, {high}] is not an interval: low must be < high ({})", pf.path),
+                    format!(
+                        "[{low}, {high}] is not an interval: low must be < high ({})",
+                        pf.path
+                    ),
                 ));
             }
             Spread::Bounds { low, high }
@@ -405,7 +442,10 @@ fn parameter(i: usize, pf: &ParameterFile) -> SimResult<Parameter> {
         }
     };
     if pf.mode.is_some() && family != Family::Triangular {
-        return Err(SimError::input(f("mode"), "is for a triangular distribution"));
+        return Err(SimError::input(
+            f("mode"),
+            "is for a triangular distribution",
+        ));
     }
     if let (Some(lo), Some(hi)) = (pf.min, pf.max) {
         if !(lo < hi) {
@@ -441,7 +481,10 @@ fn case_dist(i: usize, p: &Parameter, nominal: f64) -> SimResult<CaseDist> {
             if !(nominal > 0.0) {
                 return Err(SimError::input(
                     f("distribution"),
-                    format!("lognormal needs a positive nominal value; {} = {nominal}", p.path),
+                    format!(
+                        "lognormal needs a positive nominal value; {} = {nominal}",
+                        p.path
+                    ),
                 ));
             }
             let s2 = (1.0 + (sd / nominal).powi(2)).ln();
@@ -460,7 +503,10 @@ fn case_dist(i: usize, p: &Parameter, nominal: f64) -> SimResult<CaseDist> {
             if !(mode >= low && mode <= high) {
                 return Err(SimError::input(
                     f("mode"),
-                    format!("{mode} is outside [low, high] = [{low}, {high}] ({})", p.path),
+                    format!(
+                        "{mode} is outside [low, high] = [{low}, {high}] ({})",
+                        p.path
+                    ),
                 ));
             }
             Dist::Triangular { low, mode, high }
@@ -471,7 +517,10 @@ fn case_dist(i: usize, p: &Parameter, nominal: f64) -> SimResult<CaseDist> {
         if !(low < high) {
             return Err(SimError::input(
                 f("relative_sd"),
-                format!("gives an empty interval [{low}, {high}] about {} = {nominal}", p.path),
+                format!(
+                    "gives an empty interval [{low}, {high}] about {} = {nominal}",
+                    p.path
+                ),
             ));
         }
     }

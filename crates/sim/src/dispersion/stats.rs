@@ -189,7 +189,11 @@ impl Stats {
                 .iter()
                 .enumerate()
                 .map(|(k, name)| {
-                    let v: Vec<f64> = vals.iter().map(|o| o[k]).filter(|v| v.is_finite()).collect();
+                    let v: Vec<f64> = vals
+                        .iter()
+                        .map(|o| o[k])
+                        .filter(|v| v.is_finite())
+                        .collect();
                     OutputSummary {
                         output: name.to_string(),
                         summary: Summary::of(&v),

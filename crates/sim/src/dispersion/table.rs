@@ -102,10 +102,11 @@ impl SampleWriter {
         let csv_path = dir.join("samples.csv");
         let (t, w) = AtomicTarget::create(&csv_path)?;
         let mut c = csv::Writer::from_writer(w);
-        c.write_record(header(&meta)).map_err(|source| SimError::Csv {
-            path: csv_path.clone(),
-            source,
-        })?;
+        c.write_record(header(&meta))
+            .map_err(|source| SimError::Csv {
+                path: csv_path.clone(),
+                source,
+            })?;
         let mut fields = vec![
             Field::new("sample", DataType::UInt64, false),
             Field::new("seed", DataType::UInt64, false),
@@ -204,7 +205,8 @@ impl SampleWriter {
         cols.extend(values.iter_mut().map(|b| Arc::new(b.finish()) as ArrayRef));
         cols.extend(outs.iter_mut().map(|b| Arc::new(b.finish()) as ArrayRef));
         cols.push(Arc::new(error.finish()));
-        let pq = |e: &dyn std::fmt::Display| SimError::io(&path, std::io::Error::other(e.to_string()));
+        let pq =
+            |e: &dyn std::fmt::Display| SimError::io(&path, std::io::Error::other(e.to_string()));
         let batch = RecordBatch::try_new(self.schema.clone(), cols).map_err(|e| pq(&e))?;
         w.write(&batch).map_err(|e| pq(&e))?;
         w.flush().map_err(|e| pq(&e))?;
@@ -262,21 +264,32 @@ pub fn read_samples_csv(path: &Path, meta: &TableMeta) -> SimResult<Vec<SampleRo
         })?;
         let line = rec.position().map(|q| q.line()).unwrap_or(0);
         let f = |i: usize| -> SimResult<f64> {
-            rec[i]
-                .parse::<f64>()
-                .map_err(|_| bad(format!("line {line}: column {} = '{}' is not a number", want[i], &rec[i])))
+            rec[i].parse::<f64>().map_err(|_| {
+                bad(format!(
+                    "line {line}: column {} = '{}' is not a number",
+                    want[i], &rec[i]
+                ))
+            })
         };
         let sample = rec[0]
             .parse::<u64>()
             .map_err(|_| bad(format!("line {line}: sample '{}' is not an index", &rec[0])))?;
         if rec[1] != meta.seed.to_string() {
-            return Err(bad(format!("line {line}: seed {} is not the shard's {}", &rec[1], meta.seed)));
+            return Err(bad(format!(
+                "line {line}: seed {} is not the shard's {}",
+                &rec[1], meta.seed
+            )));
         }
         let case = meta
             .cases
             .iter()
             .position(|c| c == &rec[2])
-            .ok_or_else(|| bad(format!("line {line}: case '{}' is not in the plan", &rec[2])))?;
+            .ok_or_else(|| {
+                bad(format!(
+                    "line {line}: case '{}' is not in the plan",
+                    &rec[2]
+                ))
+            })?;
         let values = (0..p).map(|i| f(3 + i)).collect::<SimResult<Vec<_>>>()?;
         let outputs = if rec[3 + p].is_empty() {
             None
