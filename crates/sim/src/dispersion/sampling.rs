@@ -139,7 +139,10 @@ mod tests {
         for i in -80..=80 {
             let z = i as f64 * 0.1;
             let back = normal_quantile(normal_cdf(z));
-            assert!((back - z).abs() < 1e-9 * z.abs().max(1.0), "{z} -> {back}");
+            // Above the median Φ(z) itself keeps only ~1e-16 absolute: 1 − Φ(6) ≈ 1e-9 has
+            // 7 significant digits left, so the round trip is as good as its input there.
+            let tol = if z <= 0.0 { 1e-12 } else { 1e-16 / (1.0 - normal_cdf(z)) };
+            assert!((back - z).abs() < tol.max(1e-12) * 10.0, "{z} -> {back}");
         }
         assert!((normal_quantile(0.975) - 1.959_963_984_540_054).abs() < 1e-13);
         assert_eq!(normal_quantile(0.5), 0.0);

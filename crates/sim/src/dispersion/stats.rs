@@ -126,9 +126,11 @@ pub fn wilson(k: usize, n: usize) -> Estimate {
     let z2 = Z95 * Z95;
     let c = (p + z2 / (2.0 * n)) / (1.0 + z2 / n);
     let h = Z95 * (p * (1.0 - p) / n + z2 / (4.0 * n * n)).sqrt() / (1.0 + z2 / n);
+    let lo = if k == 0.0 { 0.0 } else { (c - h).max(0.0) };
+    let hi = if k == n { 1.0 } else { (c + h).min(1.0) };
     Estimate {
         value: p,
-        ci95: [(c - h).max(0.0), (c + h).min(1.0)],
+        ci95: [lo, hi],
     }
 }
 
