@@ -468,7 +468,10 @@ fn report(r: &RunResult, s: &Stats, figures: &[(&str, &str)]) -> String {
     let _ = writeln!(t, "## Dispersed inputs\n\n| path | distribution | spread | truncation |\n| --- | --- | --- | --- |");
     if let Some(ps) = m.parameters.as_array() {
         for p in ps {
-            let g = |k: &str| p.get(k).map(|v| v.to_string()).unwrap_or_default();
+            let g = |k: &str| match p.get(k) {
+                Some(v) if !v.is_null() => v.to_string(),
+                _ => "—".to_string(),
+            };
             let _ = writeln!(
                 t,
                 "| `{}` | {} | {} | [{}, {}] |",

@@ -212,9 +212,8 @@ fn merging_shards_of_different_seeds_or_a_missing_shard_is_refused() {
 #[test]
 fn a_failed_sample_is_kept_and_counted() {
     let d = tmp("fail");
-    for c in ["m233_of1.9_uncontrolled.toml"] {
-        std::fs::copy(root().join("cases/dispersion").join(c), d.join(c)).unwrap();
-    }
+    let c = "m233_of1.9_uncontrolled.toml";
+    std::fs::copy(root().join("cases/dispersion").join(c), d.join(c)).unwrap();
     let p = d.join("plan.toml");
     std::fs::write(
         &p,
@@ -234,6 +233,6 @@ fn a_failed_sample_is_kept_and_counted() {
     assert_eq!(c["samples"].as_u64(), Some(6));
     let csv = String::from_utf8(read(out.join("samples.csv"))).unwrap();
     let failed: Vec<&str> = csv.lines().skip(1).filter(|l| l.contains("n1")).collect();
-    assert!(failures >= 1 && failures < 6, "{failures} failures");
+    assert!((1..6).contains(&failures), "{failures} failures");
     assert_eq!(failed.len() as u64, failures, "{csv}");
 }

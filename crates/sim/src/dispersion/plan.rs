@@ -448,7 +448,7 @@ fn parameter(i: usize, pf: &ParameterFile) -> SimResult<Parameter> {
         ));
     }
     if let (Some(lo), Some(hi)) = (pf.min, pf.max) {
-        if !(lo < hi) {
+        if lo.is_nan() || hi.is_nan() || lo >= hi {
             return Err(SimError::input(
                 f("min"),
                 format!("{lo} must be < parameter[{i}].max = {hi} ({})", pf.path),
@@ -478,7 +478,7 @@ fn case_dist(i: usize, p: &Parameter, nominal: f64) -> SimResult<CaseDist> {
     let dist = match (p.family, sd) {
         (Family::Normal, Some(sd)) => Dist::Normal { mean: nominal, sd },
         (Family::Lognormal, Some(sd)) => {
-            if !(nominal > 0.0) {
+            if nominal.is_nan() || nominal <= 0.0 {
                 return Err(SimError::input(
                     f("distribution"),
                     format!(
@@ -514,7 +514,7 @@ fn case_dist(i: usize, p: &Parameter, nominal: f64) -> SimResult<CaseDist> {
         _ => unreachable!("checked in `parameter`"),
     };
     if let Dist::Uniform { low, high } | Dist::Triangular { low, high, .. } = dist {
-        if !(low < high) {
+        if low.is_nan() || high.is_nan() || low >= high {
             return Err(SimError::input(
                 f("relative_sd"),
                 format!(
@@ -527,7 +527,7 @@ fn case_dist(i: usize, p: &Parameter, nominal: f64) -> SimResult<CaseDist> {
     let truncation = if p.min.is_some() || p.max.is_some() {
         let lo = dist.cdf(p.min.unwrap_or(f64::NEG_INFINITY));
         let hi = dist.cdf(p.max.unwrap_or(f64::INFINITY));
-        if !(hi - lo > 1e-9) {
+        if (hi - lo).is_nan() || hi - lo <= 1e-9 {
             return Err(SimError::input(
                 f("min"),
                 format!(
@@ -557,6 +557,7 @@ fn bounds(p: &Parameter, nominal: f64, sd: Option<f64>, k: f64) -> (f64, f64) {
 
 /// Check a correlation matrix (p×p, symmetric, unit diagonal, entries in [−1, 1], positive
 /// definite) and return its Cholesky factor.
+#[allow(clippy::needless_range_loop)] // m[i][j] against m[j][i]
 fn check_correlation(m: &[Vec<f64>], p: usize) -> SimResult<Vec<Vec<f64>>> {
     let field = "correlation";
     if m.len() != p || m.iter().any(|r| r.len() != p) {

@@ -102,7 +102,7 @@ pub fn cholesky(m: &[Vec<f64>]) -> Result<Vec<Vec<f64>>, usize> {
             let s: f64 = (0..j).map(|k| l[i][k] * l[j][k]).sum();
             if i == j {
                 let d = m[i][i] - s;
-                if !(d > 1e-12) {
+                if d.is_nan() || d <= 1e-12 {
                     return Err(i);
                 }
                 l[i][i] = d.sqrt();
@@ -141,7 +141,11 @@ mod tests {
             let back = normal_quantile(normal_cdf(z));
             // Above the median Φ(z) itself keeps only ~1e-16 absolute: 1 − Φ(6) ≈ 1e-9 has
             // 7 significant digits left, so the round trip is as good as its input there.
-            let tol = if z <= 0.0 { 1e-12 } else { 1e-16 / (1.0 - normal_cdf(z)) };
+            let tol = if z <= 0.0 {
+                1e-12
+            } else {
+                1e-16 / (1.0 - normal_cdf(z))
+            };
             assert!((back - z).abs() < tol.max(1e-12) * 10.0, "{z} -> {back}");
         }
         assert!((normal_quantile(0.975) - 1.959_963_984_540_054).abs() < 1e-13);
