@@ -362,8 +362,9 @@ mod tests {
             sg_max: None,
             model: law,
         };
-        let a = split_total(&law, &grain, 10.0, &exact, of, None).unwrap();
-        let b = split_total(&law, &grain, 10.0, &same, of, None).unwrap();
+        let a = split_total(&law, &grain, 100.0, &exact, of, None).unwrap();
+        let b = split_total(&law, &grain, 100.0, &same, of, None).unwrap();
+        assert_eq!(a.limit, SwirlLimit::None);
         assert!((a.sg - b.sg).abs() < 1e-12 && (b.of() / of - 1.0).abs() < 1e-12);
         let low = RegressionLaw {
             a0_si: 0.9 * law.a0_si,
@@ -374,11 +375,11 @@ mod tests {
             sg_max: None,
             model: low,
         };
-        let c = split_oxidizer(&law, &grain, 5.0, &wrong, of).unwrap();
+        let c = split_oxidizer(&law, &grain, 60.0, &wrong, of).unwrap();
         assert!(c.sg > a.sg);
         assert!((c.of() / of - 0.9).abs() < 1e-12, "{}", c.of());
-        let t = split_total(&law, &grain, 10.0, &wrong, of, None).unwrap();
-        assert!((t.mdot_kg_s() / 10.0 - 1.0).abs() < 1e-13 && t.of() < of);
+        let t = split_total(&law, &grain, 100.0, &wrong, of, None).unwrap();
+        assert!((t.mdot_kg_s() / 100.0 - 1.0).abs() < 1e-13 && t.of() < of);
     }
 
     #[test]
