@@ -22,6 +22,7 @@ macro_rules! out {
     }};
 }
 
+mod cmd_dispersion;
 mod cmd_flight;
 mod cmd_identify;
 mod cmd_motor;
@@ -68,6 +69,10 @@ enum Command {
     Identify(cmd_identify::Args),
     /// Check the N2O motor against real firings (K240H, Halcyon, Defiance)
     Validate(cmd_n2o::ValidateArgs),
+    /// Monte Carlo dispersion of a plan: rockets designed on the nominal model, flown on sampled true motors
+    Dispersion(cmd_dispersion::Args),
+    /// Merge the shards of a dispersion (`dispersion --shard I/N`) into one run
+    Merge(cmd_dispersion::MergeArgs),
 }
 
 fn main() -> ExitCode {
@@ -87,6 +92,8 @@ fn main() -> ExitCode {
         Command::Paper(a) => cmd_paper::run(a),
         Command::Identify(a) => cmd_identify::run(a),
         Command::Validate(a) => cmd_n2o::run_validate(a),
+        Command::Dispersion(a) => cmd_dispersion::run(a),
+        Command::Merge(a) => cmd_dispersion::run_merge(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
