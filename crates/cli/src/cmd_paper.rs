@@ -891,7 +891,15 @@ fn gain_at_best(runs: &[CaseRun], m: f64) -> Option<Gain> {
 fn print_summary(runs: &[CaseRun]) -> CliResult<()> {
     outln!(
         "{:>8} {:>5} {:>13} {:>10} {:>9} {:>8} {:>12} {:>9} {:>9}",
-        "mass kg", "O/F", "control", "apogee km", "Isp s", "burn s", "Sg", "eta_c* %", "dAt %"
+        "mass kg",
+        "O/F",
+        "control",
+        "apogee km",
+        "Isp s",
+        "burn s",
+        "Sg",
+        "eta_c* %",
+        "dAt %"
     )?;
     for r in runs {
         let c = &r.case;

@@ -6,7 +6,8 @@
 //!
 //! At burn-out inside a step the step is split: powered for the burn duration the engine reports
 //! (the last propellant), then coasting for the rest, so burn-out falls at its exact time. The
-//! vehicle rests on the pad until thrust exceeds weight plus drag (no rail model).
+//! vehicle rests on the pad until thrust exceeds weight plus drag (no rail model); where that
+//! happens inside a step (thrust held, mass falling) it lifts off at the instant m(t) = F/g.
 //!
 //! Events are tracked by `events.rs`, samples by `record.rs`, the summary by `summary.rs`.
 //!
@@ -184,6 +185,23 @@ enum Segment {
 /// net acceleration `accel_m_s2` does not push it up (thrust ≤ weight + drag).
 fn held_on_pad(lifted: bool, y: &[f64; 3], accel_m_s2: f64) -> bool {
     !lifted && y[X] <= 0.0 && y[V] <= 0.0 && accel_m_s2 <= 0.0
+}
+
+/// Time into a segment of length `h` at which a vehicle held on the pad with mass `m_kg` and
+/// held thrust `thrust_n` and flow `mdot_kg_s` lifts off: where m(s) = m − ṁ s falls to F/g
+/// (the net acceleration F/m − g crosses 0; drag is 0 at rest). `None` if not inside (0, h).
+fn liftoff_in_segment(
+    m_kg: f64,
+    thrust_n: f64,
+    mdot_kg_s: f64,
+    g_m_s2: f64,
+    h: f64,
+) -> Option<f64> {
+    if !(thrust_n > 0.0 && mdot_kg_s > 0.0) {
+        return None;
+    }
+    let s = (m_kg - thrust_n / g_m_s2) / mdot_kg_s;
+    (s > 0.0 && s < h).then_some(s)
 }
 
 impl<'a, E: Engine, const S: usize> FlightRun<'a, E, S> {
@@ -455,7 +473,22 @@ impl<'a, E: Engine, const S: usize> FlightRun<'a, E, S> {
             None => rhs(ts, &y).map_err(|e| e.into_flight_error(ts, atmosphere))?,
         };
         let y1 = if held_on_pad(self.lifted, &y, a0[V]) {
-            [0.0, 0.0, y[M] - mdot * h]
+            // Held; with the thrust held and the mass falling, F/m(t) − g crosses 0 where
+            // m(t) = F/g (no drag at rest): lift off there and fly the rest of the segment.
+            match liftoff_in_segment(y[M], thrust, mdot, eom.gravity.at(y[X]), h) {
+                Some(s) => {
+                    let t_lift = ts + s;
+                    let y_lift = [0.0, 0.0, y[M] - mdot * s];
+                    self.lifted = true;
+                    self.tracker.liftoff(t_lift);
+                    let a_lift = rhs(t_lift, &y_lift)
+                        .map_err(|e| e.into_flight_error(t_lift, atmosphere))?;
+                    self.tableau
+                        .step_with_first_stage(&mut rhs, t_lift, &y_lift, h - s, a_lift)
+                        .map_err(|e| e.into_flight_error(t_lift, atmosphere))?
+                }
+                None => [0.0, 0.0, y[M] - mdot * h],
+            }
         } else {
             if !self.lifted {
                 self.lifted = true;

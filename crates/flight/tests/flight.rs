@@ -328,3 +328,26 @@ proptest! {
         }
     }
 }
+
+/// Lift-off inside a step: F/W < 1 at ignition, the held thrust lifts the vehicle once the mass
+/// falls to m* = F/g (t* = (m0 − m*)/ṁ, not on the 10 ms grid). With drag off the flight after
+/// t* is the closed form from m* at rest; the pad used to hold the vehicle to the next step.
+#[test]
+fn regress_liftoff_inside_the_step_drag_off() {
+    let (m0, prop, mdot, isp) = (50.0, 20.0, 0.23, 200.0);
+    let thrust = mdot * isp * G;
+    let m_star = thrust / G;
+    let t_star = (m0 - m_star) / mdot;
+    assert!(
+        (t_star / 0.01).fract() > 0.1,
+        "t* = {t_star} must fall inside a step"
+    );
+    let o = drag_free(m0, prop, mdot, isp, 0.01);
+    let lift = o.events.liftoff_s.unwrap();
+    assert!((lift - t_star).abs() < 1e-9, "lift-off {lift} vs {t_star}");
+    let (tb, _vb, _hb, apo) = closed_form(m_star, m_star - (m0 - prop), mdot, isp);
+    assert!((o.events.burnout.unwrap().t_s - (t_star + tb)).abs() < 1e-9);
+    let err = o.summary.apogee_m / apo - 1.0;
+    println!("lift-off inside the step: apogee rel err {err:.2e}");
+    assert!(err.abs() < 1e-9, "apogee {} vs {apo}", o.summary.apogee_m);
+}

@@ -17,6 +17,7 @@ use hyflight_flight::control::{ControlLaw, DEFAULT_DELTA};
 use hyflight_flight::drag::{CdTable, DragModel};
 use hyflight_flight::engine::{ConstantIspEngine, MinFlow, ThrustCurveEngine};
 use hyflight_flight::flight::{FlightConfig, Vehicle};
+use hyflight_flight::gravity::Gravity;
 use hyflight_flight::hybrid_flight::{HybridCase, OfControl};
 use hyflight_flight::rasp::ThrustCurve;
 use hyflight_flight::sizing::size;
@@ -264,8 +265,23 @@ pub struct DragSpec {
     /// User table: Mach (strictly increasing) and C_D; default the MODEL.md §8 table.
     #[serde(default)]
     pub mach: Option<Vec<f64>>,
+    /// With `mach`: the table's C_D values; alone: one constant C_D.
     #[serde(default)]
-    pub cd: Option<Vec<f64>>,
+    pub cd: Option<CdSpec>,
+    /// A two-column Mach, C_D file (OpenRocket/RocketPy export), relative to the case file.
+    #[serde(default)]
+    pub cd_file: Option<PathBuf>,
+}
+
+/// `[drag] cd`: a constant C_D or, with `mach`, the C_D column of a table.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(
+    untagged,
+    expecting = "a number (a constant C_D) or an array of C_D values (with `mach`)"
+)]
+pub enum CdSpec {
+    Constant(f64),
+    Table(Vec<f64>),
 }
 
 /// `[throttle]`: the throttle law (Appendix A) and its switching band.
@@ -304,6 +320,10 @@ pub struct SimulationSpec {
     pub dt: Option<Quantity>,
     #[serde(default)]
     pub max_time: Option<Quantity>,
+    /// Gravity of the equations of motion: "constant" (g0, the paper's; default) or
+    /// "inverse_square" (g0 (r0/(r0 + h))², the 1976 standard's radius).
+    #[serde(default)]
+    pub gravity: Option<String>,
 }
 
 /// The engine of a case, ready to fly.
@@ -391,17 +411,7 @@ pub fn build_case(file: CaseFile, base_dir: &Path) -> SimResult<Case> {
         ));
     }
     let config = flight_config(&file)?;
-    let d = &file.drag;
-    let table = match (&d.mach, &d.cd) {
-        (None, None) => CdTable::default(),
-        (Some(m), Some(c)) => CdTable::new(m.clone(), c.clone())?,
-        _ => {
-            return Err(SimError::input(
-                "drag",
-                "give both `mach` and `cd`, or neither",
-            ))
-        }
-    };
+    let table = drag_table(&file.drag, base_dir)?;
     let (vehicle, engine) = match &file.engine {
         EngineSpec::Hybrid(h) => hybrid_vehicle(&file, h, table, config)?,
         EngineSpec::ConstantIsp {
@@ -508,6 +518,39 @@ pub fn build_case(file: CaseFile, base_dir: &Path) -> SimResult<Case> {
         vehicle,
         engine,
         config,
+    })
+}
+
+/// `[drag]`'s C_D source: the built-in table, `mach` with `cd` (a table), `cd` alone (a
+/// constant) or `cd_file`; exactly one.
+fn drag_table(d: &DragSpec, base_dir: &Path) -> SimResult<CdTable> {
+    const ONE: &str = "give one C_D source: `cd = 0.3` (constant), `mach` with `cd` arrays \
+                       (a table), `cd_file` (a Mach, C_D file) or none (the built-in table)";
+    Ok(match (&d.mach, &d.cd, &d.cd_file) {
+        (None, None, None) => CdTable::default(),
+        (Some(m), Some(CdSpec::Table(c)), None) => CdTable::new(m.clone(), c.clone())?,
+        (None, Some(CdSpec::Constant(c)), None) => CdTable::constant(*c)?,
+        (None, None, Some(p)) => CdTable::from_csv_file(base_dir.join(p))?,
+        (Some(_), Some(CdSpec::Constant(_)), None) => {
+            return Err(SimError::input(
+                "drag.cd",
+                "with `mach`, `cd` must be an array of the same length (or drop `mach` for a \
+                 constant C_D)",
+            ))
+        }
+        (None, Some(CdSpec::Table(_)), None) => {
+            return Err(SimError::input(
+                "drag.mach",
+                "an array `cd` needs the `mach` array beside it",
+            ))
+        }
+        (Some(_), None, None) => {
+            return Err(SimError::input(
+                "drag.cd",
+                "`mach` needs the `cd` array beside it",
+            ))
+        }
+        (_, _, Some(_)) => return Err(SimError::input("drag.cd_file", ONE)),
     })
 }
 
@@ -622,6 +665,19 @@ fn flight_config(file: &CaseFile) -> SimResult<FlightConfig> {
             "s",
         )?;
     }
+    config.gravity = match s.gravity.as_deref() {
+        None | Some("constant") => Gravity::default(),
+        Some("inverse_square") => Gravity::us1976_inverse_square(),
+        Some(other) => {
+            return Err(SimError::input(
+                "simulation.gravity",
+                format!(
+                    "'{other}' is not a gravity model: expected \"constant\" (g0, the \
+                         paper's) or \"inverse_square\""
+                ),
+            ))
+        }
+    };
     positive("throttle.delta", config.delta, "")?;
     Ok(config)
 }
