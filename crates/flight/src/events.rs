@@ -34,6 +34,14 @@ pub struct BranchChange {
     pub branch: ControlBranch,
 }
 
+/// Leaving the launch rail (planar flight).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct RailExit {
+    pub t_s: f64,
+    /// Speed along the rail, m/s.
+    pub speed_m_s: f64,
+}
+
 /// Everything that happened, in time order.
 #[derive(Debug, Clone, PartialEq, Default, serde::Serialize)]
 pub struct FlightEvents {
@@ -53,6 +61,12 @@ pub struct FlightEvents {
     pub powered_time_s: f64,
     /// End of the last step with ṁ > 0, s.
     pub last_powered_s: Option<f64>,
+    /// Planar flight: leaving the rail.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rail_exit: Option<RailExit>,
+    /// Planar flight: downrange distance at apogee, m.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub downrange_at_apogee_m: Option<f64>,
 }
 
 /// Builds [`FlightEvents`] from what the flight loop reports each step.
@@ -118,6 +132,10 @@ impl EventTracker {
         if self.events.liftoff_s.is_none() {
             self.events.liftoff_s = Some(t_s);
         }
+    }
+
+    pub fn rail_exit(&mut self, e: RailExit) {
+        self.events.rail_exit.get_or_insert(e);
     }
 
     pub fn burnout(&mut self, e: StateEvent) {

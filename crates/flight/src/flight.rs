@@ -62,7 +62,7 @@ impl Default for FlightConfig {
 }
 
 impl FlightConfig {
-    fn validate(&self) -> FlightResult<()> {
+    pub(crate) fn validate(&self) -> FlightResult<()> {
         positive("simulation.dt", self.dt_s)?;
         positive("simulation.max_time", self.max_time_s)?;
         positive("simulation.gravity", self.g_m_s2)?;
@@ -165,12 +165,12 @@ struct FlightRun<'a, E: Engine, const S: usize> {
 }
 
 /// What the throttle law chose for a step, with the engine's evaluation of it.
-struct Throttled<V> {
-    evaluation: Option<V>,
-    out: EngineOutput,
-    range: Range,
-    branch: ControlBranch,
-    f: f64,
+pub(crate) struct Throttled<V> {
+    pub(crate) evaluation: Option<V>,
+    pub(crate) out: EngineOutput,
+    pub(crate) range: Range,
+    pub(crate) branch: ControlBranch,
+    pub(crate) f: f64,
 }
 
 /// How a segment of a step ended.
@@ -380,68 +380,25 @@ impl<'a, E: Engine, const S: usize> FlightRun<'a, E, S> {
         }
     }
 
-    /// The throttle law (Eq. 29–32): ṁ_max, f(x) with the previous step's Isp, ṁ_min only where
-    /// the law needs it, and the engine's evaluation of the chosen flow.
+    /// The throttle law of this step ([`throttle_law`] at the current state).
     fn throttle(
         &mut self,
         q: &EngineQuery,
         dd: &DragDerivatives,
     ) -> FlightResult<Throttled<E::Evaluation>> {
-        let g = self.config.g_m_s2;
         let (m, v) = (self.y[M], self.y[V]);
-        let engine = &*self.engine;
-        let max = engine.max_flow(q)?;
-        let isp_f = match self.isp_prev {
-            Some(i) => i,
-            None => engine.evaluate(q, max)?.output().isp_s,
-        };
-        let f = switching_function(dd, m, v, isp_f, g);
-        // ṁ_min only where the law needs it; an evaluation made to test ṁ_s ≥ ṁ_min is reused
-        // when ṁ_s is flown.
-        let mut min: Option<f64> = None;
-        let mut tried: Option<(f64, E::Evaluation)> = None;
-        let decision = self.controller.decide_lazy(
-            f,
-            max,
-            || {
-                let m = engine.min_flow(q)?;
-                min = Some(m);
-                Ok::<f64, FlightError>(m)
-            },
-            |m| {
-                // A non-positive ṁ_s is below any ṁ_min (no engine evaluation at it).
-                if m.is_nan() || m <= 0.0 {
-                    return Ok(false);
-                }
-                // Where the engine cannot run at ṁ_s (e.g. far below its limit), the plain
-                // comparison with ṁ_min decides, as the law states it.
-                match engine.evaluate(q, m) {
-                    Ok(ev) => {
-                        let ok = engine.at_or_above_min(q, m, &ev)?;
-                        tried = Some((m, ev));
-                        Ok(ok)
-                    }
-                    Err(_) => Ok(m >= engine.min_flow(q)?),
-                }
-            },
-            || singular_flow(dd, m, v, g),
+        let th = throttle_law(
+            &*self.engine,
+            &mut self.controller,
+            self.isp_prev,
+            q,
+            dd,
+            m,
+            v,
+            self.config.g_m_s2,
         )?;
-        let ev = match tried {
-            Some((m, ev)) if m == decision.mdot_kg_s => ev,
-            _ => engine.evaluate(q, decision.mdot_kg_s)?,
-        };
-        let out = ev.output();
-        check_output(q.t_s, &out)?;
-        Ok(Throttled {
-            evaluation: Some(ev),
-            out,
-            range: Range {
-                min_kg_s: min.map(|m| m.min(max)),
-                max_kg_s: max,
-            },
-            branch: decision.branch,
-            f,
-        })
+        check_output(q.t_s, &th.out)?;
+        Ok(th)
     }
 
     /// Integrate one segment [ts, ts + h] of a step with thrust and flow held (RK4; the pad
@@ -626,34 +583,101 @@ impl<'a, E: Engine, const S: usize> FlightRun<'a, E, S> {
     }
 }
 
+/// The throttle law (Eq. 29–32) at mass `m` and speed `v` (along the path) with gravity `g`:
+/// ṁ_max, f(x) with the previous step's Isp `isp_prev`, ṁ_min only where the law needs it, and
+/// the engine's evaluation of the chosen flow.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn throttle_law<E: Engine>(
+    engine: &E,
+    controller: &mut ThrottleController,
+    isp_prev: Option<f64>,
+    q: &EngineQuery,
+    dd: &DragDerivatives,
+    m: f64,
+    v: f64,
+    g: f64,
+) -> FlightResult<Throttled<E::Evaluation>> {
+    let max = engine.max_flow(q)?;
+    let isp_f = match isp_prev {
+        Some(i) => i,
+        None => engine.evaluate(q, max)?.output().isp_s,
+    };
+    let f = switching_function(dd, m, v, isp_f, g);
+    // ṁ_min only where the law needs it; an evaluation made to test ṁ_s ≥ ṁ_min is reused
+    // when ṁ_s is flown.
+    let mut min: Option<f64> = None;
+    let mut tried: Option<(f64, E::Evaluation)> = None;
+    let decision = controller.decide_lazy(
+        f,
+        max,
+        || {
+            let m = engine.min_flow(q)?;
+            min = Some(m);
+            Ok::<f64, FlightError>(m)
+        },
+        |m| {
+            // A non-positive ṁ_s is below any ṁ_min (no engine evaluation at it).
+            if m.is_nan() || m <= 0.0 {
+                return Ok(false);
+            }
+            // Where the engine cannot run at ṁ_s (e.g. far below its limit), the plain
+            // comparison with ṁ_min decides, as the law states it.
+            match engine.evaluate(q, m) {
+                Ok(ev) => {
+                    let ok = engine.at_or_above_min(q, m, &ev)?;
+                    tried = Some((m, ev));
+                    Ok(ok)
+                }
+                Err(_) => Ok(m >= engine.min_flow(q)?),
+            }
+        },
+        || singular_flow(dd, m, v, g),
+    )?;
+    let ev = match tried {
+        Some((m, ev)) if m == decision.mdot_kg_s => ev,
+        _ => engine.evaluate(q, decision.mdot_kg_s)?,
+    };
+    let out = ev.output();
+    Ok(Throttled {
+        evaluation: Some(ev),
+        out,
+        range: Range {
+            min_kg_s: min.map(|m| m.min(max)),
+            max_kg_s: max,
+        },
+        branch: decision.branch,
+        f,
+    })
+}
+
 /// What acted on the vehicle during a step: engine output, flow range, f and the branch.
 #[derive(Debug, Clone, Copy)]
-struct Acting {
-    thrust_n: f64,
-    mdot_kg_s: f64,
-    isp_s: f64,
-    range: Range,
-    f: f64,
-    branch: ControlBranch,
+pub(crate) struct Acting {
+    pub(crate) thrust_n: f64,
+    pub(crate) mdot_kg_s: f64,
+    pub(crate) isp_s: f64,
+    pub(crate) range: Range,
+    pub(crate) f: f64,
+    pub(crate) branch: ControlBranch,
 }
 
 /// The flow range of a step as far as it was computed (ṁ_min only where the law needed it).
 #[derive(Debug, Clone, Copy)]
-struct Range {
-    min_kg_s: Option<f64>,
-    max_kg_s: f64,
+pub(crate) struct Range {
+    pub(crate) min_kg_s: Option<f64>,
+    pub(crate) max_kg_s: f64,
 }
 
 /// Drag, Mach number and air density at a sample.
 #[derive(Debug, Clone, Copy)]
-struct Air {
-    drag_n: f64,
-    mach: f64,
-    rho: f64,
+pub(crate) struct Air {
+    pub(crate) drag_n: f64,
+    pub(crate) mach: f64,
+    pub(crate) rho: f64,
 }
 
 /// A record row at time `t` and state `y`.
-fn sample<C>(
+pub(crate) fn sample<C>(
     t: f64,
     y: &[f64; 3],
     a: &Acting,
@@ -687,11 +711,14 @@ fn sample<C>(
         control_branch: a.branch,
         kind,
         engine,
+        downrange_m: None,
+        horizontal_velocity_m_s: None,
+        flight_path_angle_deg: None,
     }
 }
 
 /// Reject a non-finite or negative engine output.
-fn check_output(t_s: f64, o: &EngineOutput) -> FlightResult<()> {
+pub(crate) fn check_output(t_s: f64, o: &EngineOutput) -> FlightResult<()> {
     for (what, v) in [
         ("engine thrust", o.thrust_n),
         ("engine flow", o.mdot_kg_s),

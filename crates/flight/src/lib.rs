@@ -24,6 +24,7 @@ pub mod gravity;
 pub mod hybrid;
 pub mod hybrid_flight;
 pub mod integrator;
+pub mod planar;
 pub mod rasp;
 pub mod record;
 pub mod share;

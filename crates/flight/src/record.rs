@@ -61,10 +61,16 @@ pub struct Sample<S = ()> {
     /// The engine's channels of the step: on powered steps and at burn-out (the last step's),
     /// `None` while coasting and at apogee.
     pub engine: Option<S>,
+    /// Planar flight only (`None` in the vertical mode): downrange distance, m.
+    pub downrange_m: Option<f64>,
+    /// Planar flight only: horizontal (downrange) inertial velocity, m/s.
+    pub horizontal_velocity_m_s: Option<f64>,
+    /// Planar flight only: inertial flight-path angle above the local horizontal, deg.
+    pub flight_path_angle_deg: Option<f64>,
 }
 
 /// Column names of [`Sample`]'s flight quantities, in table order (the engine's channels follow).
-pub const CSV_COLUMNS: [&str; 16] = [
+pub const CSV_COLUMNS: [&str; 19] = [
     "time_s",
     "altitude_m",
     "velocity_m_s",
@@ -81,6 +87,9 @@ pub const CSV_COLUMNS: [&str; 16] = [
     "switching_f",
     "control_branch",
     "kind",
+    "downrange_m",
+    "horizontal_velocity_m_s",
+    "flight_path_angle_deg",
 ];
 
 impl<S> Sample<S> {
@@ -104,12 +113,15 @@ impl<S> Sample<S> {
             control_branch: self.control_branch,
             kind: self.kind,
             engine: self.engine.as_ref().map(|_| ()),
+            downrange_m: self.downrange_m,
+            horizontal_velocity_m_s: self.horizontal_velocity_m_s,
+            flight_path_angle_deg: self.flight_path_angle_deg,
         }
     }
 
     /// The numeric flight quantities in [`CSV_COLUMNS`] order (`min_throttle_ratio` is `None`
     /// where it was not computed; `control_branch` and `kind` are not numbers and are left out).
-    pub fn numbers(&self) -> [(&'static str, Option<f64>); 14] {
+    pub fn numbers(&self) -> [(&'static str, Option<f64>); 17] {
         [
             ("time_s", Some(self.t_s)),
             ("altitude_m", Some(self.altitude_m)),
@@ -125,6 +137,9 @@ impl<S> Sample<S> {
             ("dynamic_pressure_pa", Some(self.dynamic_pressure_pa)),
             ("isp_s", Some(self.isp_s)),
             ("switching_f", Some(self.switching_f)),
+            ("downrange_m", self.downrange_m),
+            ("horizontal_velocity_m_s", self.horizontal_velocity_m_s),
+            ("flight_path_angle_deg", self.flight_path_angle_deg),
         ]
     }
 }

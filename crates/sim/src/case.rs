@@ -11,6 +11,7 @@
 //! The paper §IV–VI and Appendix A; docs/model.md §7–12.
 
 use crate::error::{check, non_negative, positive, SimError, SimResult};
+use crate::launch::{LaunchSpec, WindSpec};
 use crate::units::{Dim, Quantity};
 use hyflight_flight::cases::APPENDIX_A_K_CD;
 use hyflight_flight::control::{ControlLaw, DEFAULT_DELTA};
@@ -19,6 +20,7 @@ use hyflight_flight::engine::{ConstantIspEngine, MinFlow, ThrustCurveEngine};
 use hyflight_flight::flight::{FlightConfig, Vehicle};
 use hyflight_flight::gravity::Gravity;
 use hyflight_flight::hybrid_flight::{HybridCase, OfControl};
+use hyflight_flight::planar::Launch;
 use hyflight_flight::rasp::ThrustCurve;
 use hyflight_flight::sizing::size;
 use serde::Deserialize;
@@ -45,6 +47,11 @@ pub struct CaseFile {
     pub control: Option<toml::Value>,
     #[serde(default)]
     pub simulation: SimulationSpec,
+    /// The planar flight's rail (absent: the paper's vertical 1-D flight).
+    #[serde(default)]
+    pub launch: Option<LaunchSpec>,
+    #[serde(default)]
+    pub wind: Option<WindSpec>,
 }
 
 /// `[vehicle]`
@@ -352,6 +359,10 @@ pub struct Case {
     pub vehicle: Vehicle,
     pub engine: CaseEngine,
     pub config: FlightConfig,
+    /// `[launch]`/`[wind]`: the planar flight, or `None` (vertical).
+    pub launch: Option<Launch>,
+    /// Notes on the inputs (e.g. a dropped cross-wind), passed on to the flight's warnings.
+    pub notes: Vec<String>,
 }
 
 /// A case file with a hybrid `[engine]` read as a plain table rather than through the tagged
@@ -375,6 +386,10 @@ struct HybridCaseFile {
     control: Option<toml::Value>,
     #[serde(default)]
     simulation: SimulationSpec,
+    #[serde(default)]
+    launch: Option<LaunchSpec>,
+    #[serde(default)]
+    wind: Option<WindSpec>,
 }
 
 /// The parse error of a case file, worded by the hybrid reading when `[engine]` is a hybrid.
@@ -412,6 +427,15 @@ pub fn build_case(file: CaseFile, base_dir: &Path) -> SimResult<Case> {
     }
     let config = flight_config(&file)?;
     let table = drag_table(&file.drag, base_dir)?;
+    let mut notes = Vec::new();
+    let launch = crate::launch::launch(file.launch.as_ref(), file.wind.as_ref(), &mut notes)?;
+    if launch.is_some() && matches!(file.engine, EngineSpec::Hybrid(_)) {
+        return Err(SimError::input(
+            "launch",
+            "the planar flight flies constant_isp and eng_file engines; a hybrid rocket flies \
+             the paper's vertical 1-D flight (remove [launch])",
+        ));
+    }
     let (vehicle, engine) = match &file.engine {
         EngineSpec::Hybrid(h) => hybrid_vehicle(&file, h, table, config)?,
         EngineSpec::ConstantIsp {
@@ -518,6 +542,8 @@ pub fn build_case(file: CaseFile, base_dir: &Path) -> SimResult<Case> {
         vehicle,
         engine,
         config,
+        launch,
+        notes,
     })
 }
 

@@ -28,6 +28,7 @@ pub mod case;
 mod error;
 pub mod firing;
 pub mod identify;
+pub mod launch;
 pub mod output;
 pub mod paper;
 pub mod scenario;

@@ -20,7 +20,9 @@ use hyflight_flight::events::FlightEvents;
 use hyflight_flight::flight::{fly, FlightOutcome};
 use hyflight_flight::hybrid::paper_system;
 use hyflight_flight::hybrid_flight::{fly_hybrid, HybridFlight};
+use hyflight_flight::planar::fly_planar;
 use hyflight_flight::summary::FlightSummary;
+use hyflight_flight::FlightResult;
 use hyflight_thermo::Products;
 use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
@@ -143,20 +145,26 @@ impl Scenario {
         let atm = StandardAtmosphere::new();
         let c = &self.case;
         let label = || self.path.clone().unwrap_or_else(|| PathBuf::from("<case>"));
+        // Vertical 1-D (the paper's) without [launch]; planar with it.
+        let plain = |outcome: FlightResult<FlightOutcome>| -> SimResult<Flown> {
+            let mut o = outcome.map_err(|e| SimError::from(e).in_file(&label()))?;
+            o.warnings.extend(c.notes.iter().cloned());
+            Ok(Flown::Plain(Box::new(o)))
+        };
         let flown = match &c.engine {
             CaseEngine::ConstantIsp(e) => {
                 let mut e = e.clone();
-                Flown::Plain(Box::new(
-                    fly(&c.vehicle, &mut e, &atm, &c.config)
-                        .map_err(|e| SimError::from(e).in_file(&label()))?,
-                ))
+                plain(match &c.launch {
+                    None => fly(&c.vehicle, &mut e, &atm, &c.config),
+                    Some(l) => fly_planar(&c.vehicle, &mut e, &atm, &c.config, l),
+                })?
             }
             CaseEngine::EngFile(e) => {
                 let mut e = e.clone();
-                Flown::Plain(Box::new(
-                    fly(&c.vehicle, &mut e, &atm, &c.config)
-                        .map_err(|e| SimError::from(e).in_file(&label()))?,
-                ))
+                plain(match &c.launch {
+                    None => fly(&c.vehicle, &mut e, &atm, &c.config),
+                    Some(l) => fly_planar(&c.vehicle, &mut e, &atm, &c.config, l),
+                })?
             }
             CaseEngine::Hybrid(h) => {
                 let system = paper_system(&Products::Paper)?;

@@ -195,6 +195,9 @@ mod tests {
             control_branch: ControlBranch::AboveSurface,
             kind,
             engine,
+            downrange_m: None,
+            horizontal_velocity_m_s: None,
+            flight_path_angle_deg: None,
         }
     }
 

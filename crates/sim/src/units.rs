@@ -20,6 +20,9 @@ pub enum Dim {
     Acceleration,
     Area,
     Volume,
+    /// Plane angle (SI: rad).
+    Angle,
+    Speed,
 }
 
 impl Dim {
@@ -36,14 +39,16 @@ impl Dim {
             Dim::Acceleration => "m/s2",
             Dim::Area => "m2",
             Dim::Volume => "m3",
+            Dim::Angle => "rad",
+            Dim::Speed => "m/s",
         }
     }
 
     /// Units of this dimension, for suggestions.
-    const KNOWN: [&'static str; 36] = [
+    const KNOWN: [&'static str; 40] = [
         "m", "mm", "cm", "km", "in", "ft", "Pa", "kPa", "MPa", "bar", "atm", "psi", "kg", "g", "t",
         "lb", "s", "ms", "us", "min", "h", "K", "kg/s", "g/s", "kg/m2s", "g/cm2s", "kg/m3",
-        "g/cm3", "m/s2", "g0", "m2", "cm2", "mm2", "m3", "L", "cm3",
+        "g/cm3", "m/s2", "g0", "m2", "cm2", "mm2", "m3", "L", "cm3", "deg", "rad", "m/s", "km/h",
     ];
 
     /// A unit of this dimension that `unit` misspells by its letter case only.
@@ -94,6 +99,11 @@ impl Dim {
             (Dim::Volume, "m3") | (Dim::Volume, "m^3") => 1.0,
             (Dim::Volume, "L") | (Dim::Volume, "l") => 1e-3,
             (Dim::Volume, "cm3") | (Dim::Volume, "cm^3") => 1e-6,
+            (Dim::Angle, "rad") => 1.0,
+            (Dim::Angle, "deg") | (Dim::Angle, "°") => std::f64::consts::PI / 180.0,
+            (Dim::Speed, "m/s") => 1.0,
+            (Dim::Speed, "km/h") => 1.0 / 3.6,
+            (Dim::Speed, "kn") => 1852.0 / 3600.0,
             _ => return None,
         };
         Some(f)
