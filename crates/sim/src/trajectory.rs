@@ -216,13 +216,18 @@ mod tests {
         t.write_csv(&mut out).unwrap();
         let text = String::from_utf8(out).unwrap();
         let lines: Vec<&str> = text.lines().collect();
-        assert!(lines[0].starts_with("time_s,altitude_m,") && lines[0].ends_with(",kind,a_pa,b"));
         assert!(
-            lines[1].ends_with(",above_surface,step,3000000.0,1.5"),
+            lines[0].starts_with("time_s,altitude_m,")
+                && lines[0].ends_with(
+                    ",kind,downrange_m,horizontal_velocity_m_s,flight_path_angle_deg,a_pa,b"
+                )
+        );
+        assert!(
+            lines[1].ends_with(",above_surface,step,,,,3000000.0,1.5"),
             "{}",
             lines[1]
         );
-        assert!(lines[2].ends_with(",apogee,,"), "{}", lines[2]);
+        assert!(lines[2].ends_with(",apogee,,,,,"), "{}", lines[2]);
         // min_throttle_ratio not computed: an empty cell, not NaN.
         assert!(lines[1].contains(",1.0,,2000.0,"), "{}", lines[1]);
         for l in &lines {

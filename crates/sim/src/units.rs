@@ -116,7 +116,9 @@ pub fn parse_quantity(field: &str, text: &str, dim: Dim) -> SimResult<f64> {
     let t = text.trim();
     let split = t
         .char_indices()
-        .find(|&(i, c)| c.is_ascii_alphabetic() && !(matches!(c, 'e' | 'E') && is_exponent(t, i)))
+        .find(|&(i, c)| {
+            (c.is_alphabetic() || c == '°') && !(matches!(c, 'e' | 'E') && is_exponent(t, i))
+        })
         .map(|(i, _)| i)
         .unwrap_or(t.len());
     let (num, unit) = t.split_at(split);
@@ -153,7 +155,9 @@ pub(crate) fn parse_number_prefix(text: &str) -> bool {
     let t = text.trim();
     let split = t
         .char_indices()
-        .find(|&(i, c)| c.is_ascii_alphabetic() && !(matches!(c, 'e' | 'E') && is_exponent(t, i)))
+        .find(|&(i, c)| {
+            (c.is_alphabetic() || c == '°') && !(matches!(c, 'e' | 'E') && is_exponent(t, i))
+        })
         .map(|(i, _)| i)
         .unwrap_or(t.len());
     t[..split].trim().parse::<f64>().is_ok()

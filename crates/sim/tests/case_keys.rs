@@ -131,3 +131,88 @@ fn two_drag_sources_are_refused_naming_the_keys() {
     let e = error(&small("cd = -0.1", ""), root());
     assert!(e.contains("drag.cd"), "{e}");
 }
+
+#[test]
+fn launch_and_wind_keys_fly_the_planar_flight() {
+    let vertical = Scenario::from_toml_str(&small("cd = 0.4", ""), root())
+        .unwrap()
+        .fly()
+        .unwrap();
+    let text = small("cd = 0.4", "")
+        + "[launch]\nelevation = \"85 deg\"\nrail_length = \"12 m\"\n[wind]\nspeed = \"5 m/s\"\ndirection = \"head\"\n";
+    let f = Scenario::from_toml_str(&text, root())
+        .unwrap()
+        .fly()
+        .unwrap();
+    let e = f.events();
+    let dr = e.downrange_at_apogee_m.unwrap();
+    assert!(dr > 100.0, "a head wind and 85 deg fly downrange: {dr}");
+    assert!(e.rail_exit.unwrap().speed_m_s > 10.0);
+    assert!(vertical.events().downrange_at_apogee_m.is_none());
+    assert!(f.summary().apogee_m < vertical.summary().apogee_m);
+    // The trajectory table carries the planar columns, filled.
+    let t = f.trajectory().unwrap();
+    let col = t
+        .columns
+        .iter()
+        .find(|(n, _)| n == "downrange_m")
+        .map(|(_, c)| c.clone())
+        .unwrap();
+    match col {
+        hyflight_sim::trajectory::ColumnData::Number(v) => assert!(v.iter().all(Option::is_some)),
+        _ => panic!("downrange_m is numeric"),
+    }
+    // A wind from the heading it blows from: from 180 deg with a launch heading of 0 deg is a
+    // tail wind; from 90 deg is pure cross-wind (dropped with a warning).
+    let from = |dir: &str| {
+        let t = small("cd = 0.4", "")
+            + "[launch]\nelevation = \"85°\"\nrail_length = \"12 m\"\nheading = \"0 deg\"\n[wind]\nspeed = \"5 m/s\"\n"
+            + &format!("direction = \"{dir}\"\n");
+        Scenario::from_toml_str(&t, root()).unwrap().fly().unwrap()
+    };
+    let tail = small("cd = 0.4", "")
+        + "[launch]\nelevation = \"85 deg\"\nrail_length = \"12 m\"\n[wind]\nspeed = \"5 m/s\"\n";
+    let tail = Scenario::from_toml_str(&tail, root())
+        .unwrap()
+        .fly()
+        .unwrap();
+    let a = from("180 deg").events().downrange_at_apogee_m.unwrap();
+    let b = tail.events().downrange_at_apogee_m.unwrap();
+    assert!((a - b).abs() < 1e-6 * b.abs(), "{a} vs {b}");
+    let cross = from("90 deg");
+    assert!(
+        cross.warnings().iter().any(|w| w.contains("cross-wind")),
+        "{:?}",
+        cross.warnings()
+    );
+}
+
+#[test]
+fn bad_launch_and_wind_name_the_keys() {
+    let base = small("cd = 0.4", "");
+    let cases = [
+        ("[launch]\nelevation = \"95 deg\"\n", "launch.elevation"),
+        ("[launch]\nelevation = \"85 m\"\n", "launch.elevation"),
+        (
+            "[launch]\nelevation = \"85 deg\"\nrail_length = \"-1 m\"\n",
+            "launch.rail_length",
+        ),
+        (
+            "[launch]\nelevation = \"85 deg\"\nearth = \"oblate\"\n",
+            "launch.earth",
+        ),
+        ("[wind]\nspeed = \"5 m/s\"\n", "[launch]"),
+        (
+            "[launch]\nelevation = \"85 deg\"\n[wind]\nspeed = \"5 m/s\"\ndirection = \"up\"\n",
+            "wind.direction",
+        ),
+        (
+            "[launch]\nelevation = \"85 deg\"\n[wind]\nspeed = \"-5 m/s\"\n",
+            "wind.speed",
+        ),
+    ];
+    for (extra, key) in cases {
+        let e = error(&(base.clone() + extra), root());
+        assert!(e.contains(key), "{extra}: {e}");
+    }
+}
