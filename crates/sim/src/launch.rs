@@ -72,7 +72,7 @@ pub fn launch(
         Some(q) => q.si("launch.rail_length", Dim::Length)?,
         None => 0.0,
     };
-    if !(rail >= 0.0) {
+    if rail.is_nan() || rail < 0.0 {
         return Err(SimError::input(
             "launch.rail_length",
             format!("{rail} m is out of range: must be >= 0"),
@@ -96,7 +96,7 @@ pub fn launch(
         None => 0.0,
         Some(w) => {
             let speed = w.speed.si("wind.speed", Dim::Speed)?;
-            if !(speed >= 0.0) {
+            if speed.is_nan() || speed < 0.0 {
                 return Err(SimError::input(
                     "wind.speed",
                     format!("{speed} m/s is out of range: must be >= 0 (give the direction)"),
