@@ -28,10 +28,16 @@ fn val_rocketpy_3dof_point_mass_apogee_and_downrange() {
         num(&v["mdot_kg_s"]),
         num(&v["isp_s"]),
     );
-    let vehicle = Vehicle {
+    // "constant": C_D = cd; "default_table": hyflight's default C_D(Mach) table (the generator
+    // gives RocketPy the same natural cubic spline, held constant outside the table).
+    let vehicle = |drag: &str| Vehicle {
         liftoff_mass_kg: m0,
         drag: DragModel::with_diameter(
-            CdTable::constant(num(&v["cd"])).unwrap(),
+            match drag {
+                "constant" => CdTable::constant(num(&v["cd"])).unwrap(),
+                "default_table" => CdTable::default(),
+                other => panic!("unknown drag {other}"),
+            },
             1.0,
             num(&v["diameter_m"]),
         )
@@ -41,7 +47,7 @@ fn val_rocketpy_3dof_point_mass_apogee_and_downrange() {
     let atm = StandardAtmosphere::new();
     let config = FlightConfig::default();
     let cases = data["cases"].as_array().unwrap();
-    assert_eq!(cases.len(), 6);
+    assert_eq!(cases.len(), 12);
     let mut worst: f64 = 0.0;
     for c in cases {
         let launch = Launch {
@@ -51,7 +57,8 @@ fn val_rocketpy_3dof_point_mass_apogee_and_downrange() {
             earth: Earth::Flat,
         };
         let mut e = engine.clone();
-        let o = fly_planar(&vehicle, &mut e, &atm, &config, &launch).unwrap();
+        let drag = c["drag"].as_str().unwrap();
+        let o = fly_planar(&vehicle(drag), &mut e, &atm, &config, &launch).unwrap();
         let r = &c["extrapolated"];
         let (apo, dr) = (num(&r["apogee_m"]), num(&r["downrange_at_apogee_m"]));
         let ours_dr = o.events.downrange_at_apogee_m.unwrap();
@@ -62,7 +69,7 @@ fn val_rocketpy_3dof_point_mass_apogee_and_downrange() {
         let rail = o.events.rail_exit.unwrap();
         let e_rail = rail.speed_m_s / num(&c["rail_exit_speed_m_s"]) - 1.0;
         println!(
-            "{} deg, wind {:+} m/s: apogee {:.2} vs {:.2} m ({:+.2e}), downrange {:.2} vs {:.2} m \
+            "{drag}, {} deg, wind {:+} m/s: apogee {:.2} vs {:.2} m ({:+.2e}), downrange {:.2} vs {:.2} m \
              ({:+.2e}), rail exit {:.4} s {:.4} m/s vs {:.4} s {:.4} m/s",
             c["elevation_deg"],
             c["wind_downrange_m_s"],
