@@ -25,6 +25,7 @@ pub mod hybrid;
 pub mod hybrid_flight;
 pub mod integrator;
 pub mod n2o_engine;
+pub mod planar;
 pub mod rasp;
 pub mod record;
 pub mod share;

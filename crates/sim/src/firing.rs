@@ -499,7 +499,7 @@ impl MotorCase {
             peak = peak.max(r.out.thrust_n);
             last_t = t;
         }
-        if !(peak >= 0.0005) {
+        if peak.is_nan() || peak < 0.0005 {
             return Err(SimError::input(
                 "motor",
                 format!(

@@ -29,6 +29,7 @@ pub mod dispersion;
 mod error;
 pub mod firing;
 pub mod identify;
+pub mod launch;
 pub mod n2o_case;
 pub mod n2o_validation;
 pub mod output;
