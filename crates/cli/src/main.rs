@@ -55,7 +55,7 @@ struct Cli {
 enum Command {
     /// Rocket performance of a propellant pair (chamber, throat, exit), like NASA CEA's rocket problem
     Rocket(Box<cmd_rocket::Args>),
-    /// Conceptual sizing of a hybrid sounding rocket (MODEL.md §7)
+    /// Conceptual sizing of a hybrid sounding rocket (docs/model.md §7)
     Design(cmd_flight::DesignArgs),
     /// Standard atmosphere at the given geometric altitudes (m), as CSV
     Atmosphere(cmd_flight::AtmosphereArgs),

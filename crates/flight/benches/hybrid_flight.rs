@@ -6,7 +6,7 @@
 //! `CARGO_TARGET_DIR=... cargo bench -p hyflight-flight --bench hybrid_flight`
 //!
 //! ## Reference
-//! The paper §V–VI (Fig. 8, Eq. 34–36); MODEL.md §9–12.
+//! The paper §V–VI (Fig. 8, Eq. 34–36); docs/model.md §9–12.
 
 use std::time::Duration;
 

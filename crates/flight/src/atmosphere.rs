@@ -1,7 +1,7 @@
 //! U.S. Standard Atmosphere 1976 (= ISA up to 86 km): temperature (K), pressure (Pa), density (kg/m³)
 //! and speed of sound (m/s) at a geometric altitude (m), with their altitude derivatives.
 //!
-//! Model (MODEL.md §8): hydrostatic equilibrium of a perfect gas of constant molar mass
+//! Model (docs/model.md §8): hydrostatic equilibrium of a perfect gas of constant molar mass
 //! M0 = 28.9644 kg/kmol in geopotential altitude H = r0 Z / (r0 + Z), r0 = 6 356 766 m, with the
 //! seven linear segments of the molecular-scale temperature T_M(H) of the 1976 standard:
 //! - gradient layer (L ≠ 0): T_M = T_b + L (H − H_b), p = p_b (T_b / T_M)^(g0 M0 / (R* L)),

@@ -1,5 +1,5 @@
 //! One-off calibrations by bracketed root-finding: the drag scale k_CD that makes the paper's
-//! Appendix A law-(b) flight reach 339.7 km (MODEL.md §8).
+//! Appendix A law-(b) flight reach 339.7 km (docs/model.md §8).
 //!
 //! Method: the Illinois variant of regula falsi on a sign-changing bracket, falling back to
 //! bisection when the secant point leaves the bracket; it converges even if the apogee is only

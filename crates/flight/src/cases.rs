@@ -3,13 +3,13 @@
 //! (b). Masses kg, lengths m, flows kg/s. Used by the tests, the benchmark and the CLI check.
 //!
 //! ṁ_max = m0 (78.5 + g0) / (260 g0) = 72.73 kg/s; propellant 1491 kg (burn 20.5 s at full flow).
-//! The drag (MODEL.md §8 table, a substitute for the paper's model) is scaled by
+//! The drag (docs/model.md §8 table, a substitute for the paper's model) is scaled by
 //! [`APPENDIX_A_K_CD`], fitted once so that law (b) reaches the paper's 339.7 km (see
 //! `calibrate::fit_appendix_a_k_cd` and crates/flight/docs/appendix_a_k_cd_fit.md); law (a) is
 //! then the independent check against the paper's 310.1 km.
 //!
 //! ## Reference
-//! The paper Appendix A (Eq. 39, Fig. 14) and MODEL.md §10.
+//! The paper Appendix A (Eq. 39, Fig. 14) and docs/model.md §10.
 
 use crate::atmosphere::StandardAtmosphere;
 use crate::control::ControlLaw;

@@ -11,7 +11,7 @@
 //!   ```
 //!
 //!   (from d f/dt = 0 along the trajectory with Isp eliminated through f = 0, i.e. the exhaust
-//!   velocity c = g Isp = D v / K; MODEL.md §10). Derivation: on the surface
+//!   velocity c = g Isp = D v / K; docs/model.md §10). Derivation: on the surface
 //!   S = c (D + m g) − v (c D_v + D) = 0 (Eq. 37); with ẋ = v, v̇ = (T − D)/m − g, ṁ = −T/c,
 //!   dS/dt = S_x v + S_v v̇ + c g ṁ = 0, S_x = c D_x − v (c D_xv + D_x),
 //!   S_v = −D − v (c D_vv + D_v), gives T = [S_v (D + m g) − m v S_x] / (S_v − m g) and
@@ -30,7 +30,7 @@
 //! on f = 0 (the paper says so in §V.C). ṁ_s is undefined at v = 0 or D = 0 (returns `None`).
 //!
 //! ## Reference
-//! The paper §V.C (Eq. 29–32) and Appendix A (Eq. 37–39); MODEL.md §10.
+//! The paper §V.C (Eq. 29–32) and Appendix A (Eq. 37–39); docs/model.md §10.
 
 use crate::drag::DragDerivatives;
 use crate::engine::FlowRange;

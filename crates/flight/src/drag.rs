@@ -11,7 +11,7 @@
 //!   the file, the line and the rule).
 //!
 //! The default table is the M-V heritage
-//! table used in public sounding-rocket simulators (MODEL.md §8); it is a **substitute** for the
+//! table used in public sounding-rocket simulators (docs/model.md §8); it is a **substitute** for the
 //! paper's drag model (Akiba et al.), which was not recovered. k_CD scales it (fitted once to the
 //! paper's Appendix A, see `cases::appendix_a`).
 //!
@@ -27,17 +27,17 @@
 //! D_v has a small step at Mach 5.
 //!
 //! ## Reference
-//! - MODEL.md §8; the paper §V.B (drag model of Akiba et al., not recovered).
+//! - docs/model.md §8; the paper §V.B (drag model of Akiba et al., not recovered).
 //! - Natural cubic spline: Press et al., Numerical Recipes, 3rd ed., §3.3.
 
 use crate::atmosphere::{AtmosphereGradient, AtmosphereState};
 use crate::error::{FlightError, FlightResult};
 
-/// Mach numbers of the default C_D table (MODEL.md §8).
+/// Mach numbers of the default C_D table (docs/model.md §8).
 pub const DEFAULT_MACH: [f64; 17] = [
     0.0, 0.2, 0.4, 0.6, 0.8, 1.0, 1.1, 1.2, 1.4, 1.6, 1.8, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0,
 ];
-/// Drag coefficients of the default C_D table (MODEL.md §8).
+/// Drag coefficients of the default C_D table (docs/model.md §8).
 pub const DEFAULT_CD: [f64; 17] = [
     0.28, 0.28, 0.28, 0.29, 0.35, 0.64, 0.67, 0.69, 0.66, 0.62, 0.58, 0.55, 0.48, 0.42, 0.38,
     0.355, 0.33,

@@ -23,7 +23,7 @@ pub enum FlightError {
         bound: String,
     },
 
-    /// The conceptual sizing (MODEL.md §7) produced a vehicle that cannot exist or fly.
+    /// The conceptual sizing (docs/model.md §7) produced a vehicle that cannot exist or fly.
     #[error("infeasible design: {what} = {value} ({bound})")]
     InfeasibleDesign {
         what: &'static str,

@@ -12,7 +12,7 @@
 //! Events are tracked by `events.rs`, samples by `record.rs`, the summary by `summary.rs`.
 //!
 //! ## Reference
-//! The paper §V.B–D (Eq. 29–35, Fig. 8), Appendix A; MODEL.md §9–10.
+//! The paper §V.B–D (Eq. 29–35, Fig. 8), Appendix A; docs/model.md §9–10.
 
 use crate::atmosphere::{StandardAtmosphere, G0_M_S2};
 use crate::control::{

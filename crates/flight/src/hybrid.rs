@@ -8,7 +8,7 @@
 //! throat.
 //!
 //! ## Reference
-//! The paper §IV (sizing), §V.C–D (Fig. 8, block diagram), Eq. 33–35; MODEL.md §7, §10–11.
+//! The paper §IV (sizing), §V.C–D (Fig. 8, block diagram), Eq. 33–35; docs/model.md §7, §10–11.
 
 use crate::engine::{
     Engine, EngineChannels, EngineEvaluation, EngineOutput, EngineQuery, FlowRange,
@@ -23,7 +23,7 @@ use hyflight_motor::{FlowDemand, Motor, MotorDesign, MotorOutput, MotorState, Sw
 use hyflight_thermo::{Database, Products, Reactant, RocketSystem, Transport};
 
 /// The paper's propellants: paraffin wax as gaseous 1-octene, and vaporized oxygen, both entering
-/// at 298.15 K (MODEL.md §1).
+/// at 298.15 K (docs/model.md §1).
 pub const PAPER_FUEL: &str = "C8H16,1-octene";
 /// Oxidizer species of the paper.
 pub const PAPER_OXIDIZER: &str = "O2";

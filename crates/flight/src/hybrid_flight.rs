@@ -1,6 +1,6 @@
 //! The coupled hybrid flight of the paper (§V–VI): sizing (§IV) → motor → flight loop with the
 //! throttle law, for an O/F-controlled (A-SOFT) or constant-swirl (SOFT) rocket, and the flight's
-//! metrics (MODEL.md §12) in SI units.
+//! metrics (docs/model.md §12) in SI units.
 //!
 //! The constant swirl number of an uncontrolled rocket is found by a safeguarded secant on the
 //! propellant residual at burn-out: r(Sg) = (oxidizer left)/(oxidizer load) − (fuel left)/(fuel
@@ -9,7 +9,7 @@
 //! flow history the residual depends on) is shaped by the trajectory.
 //!
 //! ## Reference
-//! The paper §IV–VI (Fig. 8, Eq. 23–35); MODEL.md §7–13.
+//! The paper §IV–VI (Fig. 8, Eq. 23–35); docs/model.md §7–13.
 
 use crate::atmosphere::{StandardAtmosphere, G0_M_S2};
 use crate::drag::{CdTable, DragModel};
@@ -88,7 +88,7 @@ pub struct SwirlSearch {
     /// Expected dr/dSg for the secant's first step (only a starting step: the paper's rockets
     /// measure 0.083–0.090 per unit Sg over Sg 3–4, all scales and O/F).
     pub slope_guess: f64,
-    /// Converged when |r(Sg)| is below this (fraction of a load; the issue asks < 0.1 %).
+    /// Converged when |r(Sg)| is below this (fraction of a load; well below 0.1 %).
     pub residual_tol: f64,
     pub max_iterations: usize,
 }
@@ -160,7 +160,7 @@ impl HybridCase {
     }
 }
 
-/// Per-flight results of MODEL.md §12.
+/// Per-flight results of docs/model.md §12.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct HybridMetrics {
     pub apogee_m: f64,

@@ -1,6 +1,6 @@
 //! hyflight-flight: conceptual sizing, standard atmosphere, drag, the engine interface, the
 //! equations of motion with their RK4 integrator, the Goddard throttle law and the flight loop of
-//! a vertical hybrid sounding rocket (MODEL.md §7–10).
+//! a vertical hybrid sounding rocket (docs/model.md §7–10).
 //!
 //! Pure models (state in, result out): `sizing`, `atmosphere`, `drag`, `control`, `engine`,
 //! `rasp`, `eom`, `integrator`; the loop `flight`, its `events`, its `record` and the
@@ -8,7 +8,7 @@
 //! `calibrate` the one-off drag-scale fit.
 //!
 //! ## Reference
-//! The paper (seed 000_10377a15fd8211d4) §IV, §V.B–D and Appendix A.
+//! The paper (docs/model.md for its description) §IV, §V.B–D and Appendix A.
 
 pub mod atmosphere;
 pub mod calibrate;

@@ -5,7 +5,7 @@
 //! channels ride on each powered row ([`Sample::engine`]).
 //!
 //! ## Reference
-//! MODEL.md §9 and §12 (recorded quantities); the paper Fig. 14 (throttle ratio and f(x)).
+//! docs/model.md §9 and §12 (recorded quantities); the paper Fig. 14 (throttle ratio and f(x)).
 
 use crate::control::ControlBranch;
 

@@ -8,7 +8,7 @@
 //! paper's text names them the other way round; the equation is unambiguous).
 //!
 //! ## Reference
-//! The paper §VI.C, Eq. 36; MODEL.md §12.
+//! The paper §VI.C, Eq. 36; docs/model.md §12.
 
 use crate::atmosphere::G0_M_S2;
 use crate::error::{FlightError, FlightResult};

@@ -2,7 +2,7 @@
 //! grain and tank lengths (m), aspect ratio, lift-off flows (kg/s) and propellant masses (kg) from the
 //! gross mass, the gross O/F and the design assumptions.
 //!
-//! The relations (MODEL.md §7), with Go_max the lift-off oxidizer flux and X = (1 + Sg²)^n2:
+//! The relations (docs/model.md §7), with Go_max the lift-off oxidizer flux and X = (1 + Sg²)^n2:
 //! - m_p = f_p m_i, m_sf = m_p / (1 + O/F), m_o = m_p O/F / (1 + O/F)
 //! - ṁ = (F/W)_i m_i / Isp, ṁo = ṁ O/F / (1 + O/F), r_p = √(ṁo / (π Go_max)), r_t = r_p / φ_in
 //! - L_sf = Go_max^(1−n1) r_p / (2 ρ_sf a0 X O/F)                         (Eq. 24)

@@ -2,11 +2,11 @@
 //! dynamic pressure and Mach, impulse (N s), mean Isp (s), deepest throttle and the singular-surface
 //! times, from the recorded time series and the events.
 //!
-//! Mean Isp = ∫F dt / (g0 ∫ṁ dt) (MODEL.md §12). Extremes are taken over the recorded samples
+//! Mean Isp = ∫F dt / (g0 ∫ṁ dt) (docs/model.md §12). Extremes are taken over the recorded samples
 //! (step starts, burn-out, apogee).
 //!
 //! ## Reference
-//! MODEL.md §12; the paper §VI and Appendix A.
+//! docs/model.md §12; the paper §VI and Appendix A.
 
 use crate::atmosphere::G0_M_S2;
 use crate::control::ControlBranch;

@@ -1,5 +1,5 @@
 //! The coupled hybrid flight (sizing → motor → flight loop) against the paper's numbers (§V–VI,
-//! MODEL.md §11–13), its Eq. 36 share estimation, and two identities of the coupled loop (mass
+//! docs/model.md §11–13), its Eq. 36 share estimation, and two identities of the coupled loop (mass
 //! conservation, determinism).
 //!
 //! Flights are expensive (a controlled flight ≈ 0.15–0.4 s, an uncontrolled one with its
@@ -7,8 +7,8 @@
 //! `OnceLock`, shared by every test of this file. Everything is flown with the Appendix A drag fit
 //! `APPENDIX_A_K_CD` and the paper's 11 product species.
 //!
-//! Paper values quoted below are from the paper (seed 000_10377a15fd8211d4) §VI as restated in
-//! MODEL.md §11–13; "ours" are what this implementation produced when the tolerances were set
+//! Paper values quoted below are from the paper (see docs/model.md) §VI as restated in
+//! docs/model.md §11–13; "ours" are what this implementation produced when the tolerances were set
 //! (2026-12-14), printed again by every test (`cargo test --release -p hyflight-flight --test
 //! paper_hybrid -- --nocapture`).
 
@@ -76,7 +76,7 @@ fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
 }
 
-/// §V.A, Eq. 34 (MODEL.md §11): the O/F-controlled rocket sets Sg each step so that the chamber
+/// §V.A, Eq. 34 (docs/model.md §11): the O/F-controlled rocket sets Sg each step so that the chamber
 /// O/F equals the O/F of the propellants on board at the step's start. Where Sg > 0 (Sg is not
 /// clamped at 0, where only the shift is reduced) this must hold to 1e-9 relative.
 #[test]
@@ -135,13 +135,13 @@ fn val_paper_controlled_holds_onboard_of() {
     }
 }
 
-/// §V.A and §VI (MODEL.md §11, §13): the uncontrolled rocket's constant Sg is the one that spends
+/// §V.A and §VI (docs/model.md §11, §13): the uncontrolled rocket's constant Sg is the one that spends
 /// oxidizer and fuel together; for 2100 kg, O/F 1.9 the paper finds Sg = 3.69.
 ///
 /// Residuals: both < 1e-3 of their loads (the search stops at |r| <= `SwirlSearch::residual_tol`,
 /// 5e-4 of a load at the time of writing).
 /// Sg: paper 3.69, ours 3.738–3.742 (+1.3–1.4 %, the spread is the search tolerance); tolerance
-/// 1.6 %. MODEL.md expected a few tenths of a percent, on the grounds that Sg follows from sizing,
+/// 1.6 %. docs/model.md expected a few tenths of a percent, on the grounds that Sg follows from sizing,
 /// regression and c* alone; it does not: the residual at burn-out depends on the oxidizer-flow
 /// history (ṁf/ṁo ∝ ṁo^(n1 − 1)), which the throttle law, and so the substitute drag model,
 /// shapes. From the regression law alone, at a constant oxidizer flow of 1.0 / 0.6 / 0.3 × ṁo,max
@@ -183,7 +183,7 @@ fn val_paper_uncontrolled_spends_both_propellants() {
     assert!(rel(sg, PAPER_SG) < TOL, "Sg {sg} vs paper {PAPER_SG}");
 }
 
-/// §VI.A (MODEL.md §5, §13): mass-flow-weighted c* efficiency of the 2100 kg, O/F 1.9 rocket:
+/// §VI.A (docs/model.md §5, §13): mass-flow-weighted c* efficiency of the 2100 kg, O/F 1.9 rocket:
 /// paper 85.9 % (controlled) and 85.5 % (uncontrolled).
 /// Ours: 85.946 % and 85.502 %; tolerance 0.2 percentage points.
 #[test]
@@ -207,7 +207,7 @@ fn val_paper_cstar_efficiency_weighted_2100_of19() {
     }
 }
 
-/// §VI, Table 2 and Fig. 13 (MODEL.md §13): the O/F-controlled rocket beats the uncontrolled one
+/// §VI, Table 2 and Fig. 13 (docs/model.md §13): the O/F-controlled rocket beats the uncontrolled one
 /// in averaged Isp and apogee in every case; paper +1.95–2.44 % Isp, +4.21–8.10 % apogee.
 /// Asserted: both gains positive for every pair, the Isp gain within 1.0–3.5 %. Ours: Isp +1.74 %
 /// (2100 kg), +1.85 % (700 kg), +2.90 / +3.16 / +2.54 % (233 kg at O/F 1.9 / 1.6 / 2.1); apogee
@@ -239,7 +239,7 @@ fn val_paper_controlled_beats_uncontrolled() {
     }
 }
 
-/// §VI.C, Eq. 36 (MODEL.md §12–13): share estimation of the Isp loss at O/F 1.9, the three scales.
+/// §VI.C, Eq. 36 (docs/model.md §12–13): share estimation of the Isp loss at O/F 1.9, the three scales.
 /// (a) c*-efficiency loss 15–18 % of the ideal Isp (paper 16.1–17.1 %);
 /// (b) erosion loss > 0, larger at 233 kg than at 2100 kg (paper 0.298 vs 0.0551 s of gain;
 ///     1.43–1.56 % vs 0.39–0.41 % of loss);
@@ -317,7 +317,7 @@ fn val_paper_share_eq36() {
     }
 }
 
-/// Mass conservation of the coupled loop (MODEL.md §9): the propellant burnt per the motor log,
+/// Mass conservation of the coupled loop (docs/model.md §9): the propellant burnt per the motor log,
 /// Σ ṁ Δt (and per propellant, Σ ṁo Δt, Σ ṁf Δt), plus what is left at burn-out equals the loads
 /// m_o + m_sf of the sizing (§IV) within 1e-9 relative; the controlled rocket leaves nothing; the
 /// vehicle's mass after burn-out (the last record sample, at apogee) is gross − burnt; and the

@@ -33,7 +33,7 @@ fn eq25_to_eq28_cross_check() {
     }
 }
 
-/// The paper (§IV.B): AR from 6.2 to 9.1 over its rockets. Measured with MODEL.md §7 and the
+/// The paper (§IV.B): AR from 6.2 to 9.1 over its rockets. Measured with docs/model.md §7 and the
 /// paper's constants: 5.73 (233 kg, O/F 2.1) to 8.28 (2100 kg, O/F 1.6), i.e. −7.6 % and −9.0 %.
 /// Tolerance 10 %: the spec's relations do not reproduce the paper's AR closer (see
 /// crates/flight/docs/sizing_vs_paper.md: an 8 % lower regression rate would reproduce both AR and diameter).

@@ -1,4 +1,4 @@
-//! Throat growth of motors sized as the paper's rockets (MODEL.md §7), O/F-controlled, burnt at
+//! Throat growth of motors sized as the paper's rockets (docs/model.md §7), O/F-controlled, burnt at
 //! constant throttle to burn-out at sea-level pressure, for comparison with the paper's
 //! §VI.B throat-area growth (5.23–8.88 % for 2100 kg, 19.7–32.6 % for 233 kg, O/F 1.6–2.1,
 //! throttled flights). Run: `cargo run --release -p hyflight-motor --example erosion_check`.

@@ -15,7 +15,7 @@
 //! applying η_c* to the pressure only would cost far less.
 //!
 //! ## Reference
-//! Paper §III.A (Eq. 4–6), §V.D; MODEL.md §3. Gordon & McBride, NASA RP-1311 (1994), ch. 6
+//! Paper §III.A (Eq. 4–6), §V.D; docs/model.md §3. Gordon & McBride, NASA RP-1311 (1994), ch. 6
 //! (rocket problem, frozen flow).
 
 use crate::cstar::CstarEfficiency;

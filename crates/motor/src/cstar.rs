@@ -7,7 +7,7 @@
 //!
 //! ## Reference
 //! Paper §III.B, Eq. (7)–(14): α = 8.03e-3, η_∞ = 0.825, k̄ = 20.3 fitted to axial paraffin
-//! (Karabeyoglu, Nakagawa) and swirling paraffin/GOX data. MODEL.md §5.
+//! (Karabeyoglu, Nakagawa) and swirling paraffin/GOX data. docs/model.md §5.
 //!
 //! **Warning**: α is a linear fit from very few swirl data; keep Sg within the fitted range
 //! (0–19.4).

@@ -25,7 +25,7 @@
 //!   x_iw on [0, x_i0], solved by Brent's method.
 //!
 //! ## Reference
-//! Paper §III.C, Eq. (15)–(22); MODEL.md §6. Delaney, Smith & Thompson (film model);
+//! Paper §III.C, Eq. (15)–(22); docs/model.md §6. Delaney, Smith & Thompson (film model);
 //! Nagle & Strickland-Constable, Proc. 5th Carbon Conf. (1962); Poling, Prausnitz & O'Connell,
 //! *The Properties of Gases and Liquids*, 5th ed. (2001), §11-4.
 //!

@@ -10,7 +10,7 @@
 //! Every solve is warm-started from the previous one (the flight loop calls this every 10 ms).
 //!
 //! ## Reference
-//! Paper §V.C–D (block diagram, Fig. 8); MODEL.md §3–6, §10–11.
+//! Paper §V.C–D (block diagram, Fig. 8); docs/model.md §3–6, §10–11.
 
 use crate::chamber::{self, ChamberInput, ChamberSolution, EtaCstar, OxidizerIndices};
 use crate::cstar::{l_star_m, CstarEfficiency};

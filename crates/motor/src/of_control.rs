@@ -9,7 +9,7 @@
 //! is split by solving ṁo + ṁf(ṁo) = ṁ.
 //!
 //! ## Reference
-//! Paper §V.C, Eq. (34); §V.A (constant Sg of the uncontrolled rocket). MODEL.md §11.
+//! Paper §V.C, Eq. (34); §V.A (constant Sg of the uncontrolled rocket). docs/model.md §11.
 
 use crate::error::{non_negative, positive, MotorError, MotorResult};
 use crate::regression::{fuel_flow, Grain, RegressionLaw};

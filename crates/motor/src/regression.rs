@@ -7,7 +7,7 @@
 //!
 //! ## Reference
 //! Paper §II, Eq. (1)–(3) (a0, n1 from Karabeyoglu's paraffin/GOX data; n2 from Yuasa's swirling
-//! PMMA/GOX data). MODEL.md §4.
+//! PMMA/GOX data). docs/model.md §4.
 //!
 //! **Warning**: a space- and time-averaged law; the swirl sensitivity n2 is borrowed from PMMA.
 

@@ -6,7 +6,7 @@
 //!
 //! ## Reference
 //! Paper §V.C, Eq. (33); Kalt & Badal, "Conical rocket nozzle performance under flow-separated
-//! conditions", J. Spacecraft Rockets 2 (1965). MODEL.md §10.
+//! conditions", J. Spacecraft Rockets 2 (1965). docs/model.md §10.
 //!
 //! **Warning**: an empirical criterion for conical nozzles; it ignores the nozzle contour and
 //! the gas's γ.

@@ -1,5 +1,5 @@
 //! Numbers this project produced itself (2026-12-14), to catch unintended changes: one
-//! evaluation of the 2100 kg-class motor (MODEL.md §7 sizing, O/F 1.9) at full flow at sea
+//! evaluation of the 2100 kg-class motor (docs/model.md §7 sizing, O/F 1.9) at full flow at sea
 //! level. Tolerance 1e-6 relative (room for small refinements of the thermo crate).
 
 mod common;

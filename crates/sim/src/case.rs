@@ -82,7 +82,7 @@ pub enum EngineSpec {
     ConstantIsp(ConstantIspSpec),
     /// A RASP `.eng` thrust curve (path relative to the case file); not throttleable.
     EngFile(EngFileSpec),
-    /// The paper's hybrid rocket, sized from its gross mass and gross O/F (MODEL.md §7) and
+    /// The paper's hybrid rocket, sized from its gross mass and gross O/F (docs/model.md §7) and
     /// flown coupled with its motor (§11).
     Hybrid(Box<HybridSpec>),
     /// An N2O hybrid motor case file (path relative to the case file; `hyflight_sim::n2o_case`),
@@ -227,7 +227,7 @@ impl MinFlowSpec {
 }
 
 /// `[engine]` with `type = "hybrid"`: the paper's rocket. Every table below it is optional and
-/// defaults to the paper's values (MODEL.md §4–7, §11).
+/// defaults to the paper's values (docs/model.md §4–7, §11).
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct HybridSpec {
@@ -387,7 +387,7 @@ pub struct DragSpec {
     /// `hyflight_flight::cases::APPENDIX_A_K_CD`, as in `hyflight paper`).
     #[serde(default)]
     pub k_cd: Option<f64>,
-    /// User table: Mach (strictly increasing) and C_D; default the MODEL.md §8 table.
+    /// User table: Mach (strictly increasing) and C_D; default the docs/model.md §8 table.
     #[serde(default)]
     pub mach: Option<Vec<f64>>,
     /// With `mach`: the table's C_D values; alone: one constant C_D.
@@ -715,7 +715,7 @@ fn hybrid_vehicle(
     if file.vehicle.is_some() {
         return Err(SimError::input(
             "vehicle",
-            "a hybrid rocket is sized from [engine] (gross_mass, of; MODEL.md §7): \
+            "a hybrid rocket is sized from [engine] (gross_mass, of; docs/model.md §7): \
              remove the [vehicle] table",
         ));
     }

@@ -28,7 +28,7 @@ pub fn transport() -> &'static Transport {
     Transport::nasa().unwrap()
 }
 
-/// A motor sized as the paper's 2100 kg, O/F 1.9 rocket (MODEL.md §7): r_p0 = 0.2113 m,
+/// A motor sized as the paper's 2100 kg, O/F 1.9 rocket (docs/model.md §7): r_p0 = 0.2113 m,
 /// r_t0 = r_p0/2, L_sf from Eq. 24 with Sg = 6, ε = 5, Go_max = 350 kg/(m² s).
 pub fn s520_like(swirl: SwirlMode) -> Motor {
     let (m_i, of, go_max, sg, rho) = (2100.0, 1.9, 350.0, 6.0_f64, 900.0);
