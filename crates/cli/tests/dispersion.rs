@@ -20,7 +20,17 @@ fn tmp(tag: &str) -> PathBuf {
 /// and k_CD dispersed and correlated.
 fn plan(dir: &Path) -> PathBuf {
     for c in ["m233_of1.9_uncontrolled.toml", "m233_of1.9_model.toml"] {
-        std::fs::copy(root().join("cases/dispersion").join(c), dir.join(c)).unwrap();
+        std::fs::copy(
+            root()
+                .join(if c.ends_with("_uncontrolled.toml") {
+                    "cases/paper"
+                } else {
+                    "cases/dispersion"
+                })
+                .join(c),
+            dir.join(c),
+        )
+        .unwrap();
     }
     let p = dir.join("plan.toml");
     std::fs::write(
@@ -213,7 +223,17 @@ fn merging_shards_of_different_seeds_or_a_missing_shard_is_refused() {
 fn a_failed_sample_is_kept_and_counted() {
     let d = tmp("fail");
     let c = "m233_of1.9_uncontrolled.toml";
-    std::fs::copy(root().join("cases/dispersion").join(c), d.join(c)).unwrap();
+    std::fs::copy(
+        root()
+            .join(if c.ends_with("_uncontrolled.toml") {
+                "cases/paper"
+            } else {
+                "cases/dispersion"
+            })
+            .join(c),
+        d.join(c),
+    )
+    .unwrap();
     let p = d.join("plan.toml");
     std::fs::write(
         &p,

@@ -13,7 +13,17 @@ fn plan(tag: &str, body: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("hyflight-plan-{tag}-{}", std::process::id()));
     std::fs::create_dir_all(&d).unwrap();
     for c in ["m233_of1.9_uncontrolled.toml", "m233_of1.9_model.toml"] {
-        std::fs::copy(root().join("cases/dispersion").join(c), d.join(c)).unwrap();
+        std::fs::copy(
+            root()
+                .join(if c.ends_with("_uncontrolled.toml") {
+                    "cases/paper"
+                } else {
+                    "cases/dispersion"
+                })
+                .join(c),
+            d.join(c),
+        )
+        .unwrap();
     }
     let p = d.join("plan.toml");
     std::fs::write(
