@@ -593,8 +593,9 @@ pub fn build_case(file: CaseFile, base_dir: &Path) -> SimResult<Case> {
                         "s",
                         |_| mdot.is_finite() && mdot > 0.0,
                         &format!(
-                            "with engine.liftoff_acceleration = {a0} m/s2 it needs a full \
-                                 flow of {mdot:e} kg/s, which must be finite"
+                            "with vehicle.gross_mass = {m0:e} kg and \
+                             engine.liftoff_acceleration = {a0} m/s2 it needs a full flow of \
+                             {mdot:e} kg/s, which must be finite"
                         ),
                     )?;
                     mdot

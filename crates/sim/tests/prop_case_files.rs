@@ -117,7 +117,7 @@ fn case_with(field: usize, value: &str) -> String {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 96, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
 
     #[test]
     fn any_value_flies_finite_or_names_its_field(field in 0..FIELDS.len(), value in bad_value()) {
