@@ -7,7 +7,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 rust=0
-cargo test --workspace --release || rust=$?
+cargo test --workspace --release --no-fail-fast || rust=$?
 venv="${HYFLIGHT_VENV:-target/python-venv}"
 if [ ! -x "$venv/bin/python" ]; then
     python3 -m venv "$venv"
