@@ -169,9 +169,12 @@ impl Scenario {
             }
             CaseEngine::N2o(e) => {
                 let mut e = (**e).clone();
+                let flown = match &c.launch {
+                    None => fly(&c.vehicle, &mut e, &atm, &c.config),
+                    Some(l) => fly_planar(&c.vehicle, &mut e, &atm, &c.config, l),
+                };
                 Flown::N2o(Box::new(
-                    fly(&c.vehicle, &mut e, &atm, &c.config)
-                        .map_err(|e| SimError::from(e).in_file(&label()))?,
+                    flown.map_err(|e| SimError::from(e).in_file(&label()))?,
                 ))
             }
             CaseEngine::Hybrid(h) => {

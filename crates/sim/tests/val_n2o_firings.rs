@@ -238,3 +238,22 @@ fn regress_halcyon_vertical_flight_with_the_predicted_motor() {
         "{head}"
     );
 }
+
+/// Halcyon as it was launched (85°, 12 m rail: the planar mode) with the predicted motor, against
+/// the recorded apogee 3450 m AGL (the altimeter log; the recorded number is a published fact).
+/// hyflight's default drag table stands in for the team's curves (not part of the project), so
+/// the bound is the error reached, rounded up: +1.1 %.
+#[test]
+fn val_halcyon_flight_85deg_against_the_recorded_apogee() {
+    let s =
+        hyflight_sim::Scenario::load(root().join("cases/n2o/halcyon_flight_85deg.toml")).unwrap();
+    let f = s.fly().unwrap();
+    let apogee = f.summary().apogee_m;
+    let err = apogee / 3450.0 - 1.0;
+    eprintln!(
+        "Halcyon 85 deg: apogee {apogee:.1} m, error {:+.2} %",
+        100.0 * err
+    );
+    assert!(err.abs() < 0.015, "apogee {apogee} m, error {err}");
+    assert!(f.events().rail_exit.is_some(), "the rail exit is an event");
+}
