@@ -12,6 +12,8 @@ venv="${HYFLIGHT_VENV:-target/python-venv}"
 if [ ! -x "$venv/bin/python" ]; then
     python3 -m venv "$venv"
 fi
+# An absolute path: the tests run from python/tests.
+venv="$(cd "$venv" && pwd)"
 "$venv/bin/python" -m pip install --quiet --upgrade pip
 # The package with its test extras (pytest, pandas, polars) and RocketPy for the RocketPy tests.
 "$venv/bin/python" -m pip install --quiet "./python[test,rocketpy]"
