@@ -40,7 +40,10 @@ def test_trajectory_columns_are_the_csv_columns_and_consistent(appendix_a):
     _, f = appendix_a
     t = f.trajectory
     assert list(t)[:3] == ["time_s", "altitude_m", "velocity_m_s"]
-    assert list(t)[-2:] == ["control_branch", "kind"]
+    cols = list(t)
+    # The text columns follow the flight's numbers; the planar columns come after them.
+    assert cols[cols.index("control_branch") + 1] == "kind"
+    assert cols[-3:] == ["downrange_m", "horizontal_velocity_m_s", "flight_path_angle_deg"]
     n = len(t["time_s"])
     assert all(len(v) == n for v in t.values())
     assert t["kind"][-1] == "apogee" and "burnout" in set(t["kind"])

@@ -211,10 +211,12 @@ pub fn hem_choked_flux(up: &Upstream, p_c_pa: f64) -> MotorResult<(f64, f64)> {
     if g_on > best.0 {
         best = (g_on, on.p_pa);
     }
+    // The saturation pressure of the onset state can exceed the upstream's by rounding (a
+    // saturated upstream is its own onset): the choking pressure lies in [p_c, p_1].
     Ok(if g_end >= best.0 {
         (g_end, p_c_pa)
     } else {
-        best
+        (best.0, best.1.clamp(p_c_pa, up.p_pa.max(p_c_pa)))
     })
 }
 

@@ -206,7 +206,7 @@ mod properties {
     use proptest::prelude::*;
 
     proptest! {
-        #![proptest_config(ProptestConfig::with_cases(64))]
+        #![proptest_config(ProptestConfig::with_cases(256))]
 
         /// The choked HEM flux is the maximum over exit pressures; Dyer lies between SPI and HEM.
         #[test]
