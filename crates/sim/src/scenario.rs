@@ -294,28 +294,7 @@ impl Flight {
 
     /// (t, value) pairs of one flight quantity, for plots.
     pub fn series(&self, value: impl Fn(&FlightSample) -> f64) -> Vec<(f64, f64)> {
-        let v = |s: FlightSample| (s.t_s, value(&s));
-        match &self.flown {
-            Flown::Plain(o) => o
-                .record
-                .samples
-                .iter()
-                .map(|s| v(s.without_engine()))
-                .collect(),
-            Flown::N2o(o) => o
-                .record
-                .samples
-                .iter()
-                .map(|s| v(s.without_engine()))
-                .collect(),
-            Flown::Hybrid(h) => h
-                .outcome
-                .record
-                .samples
-                .iter()
-                .map(|s| v(s.without_engine()))
-                .collect(),
-        }
+        self.samples().iter().map(|s| (s.t_s, value(s))).collect()
     }
 
     /// The flight samples without the engine channels (for plots and comparisons).
