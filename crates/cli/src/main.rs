@@ -86,6 +86,13 @@ enum Command {
     Merge(cmd_dispersion::MergeArgs),
 }
 
+/// mimalloc instead of the system allocator: it keeps freed memory for reuse and maps its
+/// arenas with transparent huge pages where the kernel allows them, so the large buffers of a
+/// run (the flight record, the figure's pixels, the table's text) cost a few hundred page faults
+/// instead of about 4 400 (`hyflight simulate cases/appendix_a.toml`; docs/speed.md).
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn main() -> ExitCode {
     // A closed pipe (`hyflight atmosphere ... | head`) ends the process quietly, as Unix tools
     // do, instead of an error at every write.

@@ -113,14 +113,22 @@ pub fn write_figure(
     }
     let png = with_extension(path_stem, "png");
     let svg = with_extension(path_stem, "svg");
+    // Ranges and thinned series once, for both formats.
+    let panels: Vec<Prepared> = panels.iter().map(Prepared::of).collect();
+    let panels = panels.as_slice();
     // Both formats drawn at once, each into a temporary file renamed when whole.
     let (a, b) = rayon::join(
         || {
             let tmp = temp_beside(&png);
             let r = (|| {
-                let root = BitMapBackend::new(&tmp, size).into_drawing_area();
-                draw(&root, title, panels, columns, rows).map_err(|m| plot_error(&png, m))?;
-                root.present().map_err(|e| plot_error(&png, e.to_string()))
+                let mut pixels = vec![0u8; 3 * size.0 as usize * size.1 as usize];
+                {
+                    let root = BitMapBackend::with_buffer(&mut pixels, size).into_drawing_area();
+                    draw(&root, title, panels, columns, rows).map_err(|m| plot_error(&png, m))?;
+                    root.present()
+                        .map_err(|e| plot_error(&png, e.to_string()))?;
+                }
+                encode_png(&tmp, size, &pixels).map_err(|e| plot_error(&png, e.to_string()))
             })();
             finish(r, &tmp, &png)
         },
@@ -135,6 +143,24 @@ pub fn write_figure(
         },
     );
     a.and(b)
+}
+
+/// Writes 8-bit RGB `pixels` (`size` = width × height) as a PNG file: fast deflate with the
+/// fixed `Paeth` row filter. The PNG encoder's default adaptive filter tries all five filters on
+/// every row: 27 M of the 41 M instructions of encoding the Appendix A flight figure. `Paeth`
+/// alone takes 10 M and gives a file 7 % larger (371 kB against 347 kB); `Sub`, `Up` and no
+/// filter give 2.3, 3.1 and 5.4 times the size.
+fn encode_png(path: &Path, size: (u32, u32), pixels: &[u8]) -> Result<(), png::EncodingError> {
+    let file = std::fs::File::create(path)?;
+    let mut enc = png::Encoder::new(std::io::BufWriter::new(file), size.0, size.1);
+    enc.set_color(png::ColorType::Rgb);
+    enc.set_depth(png::BitDepth::Eight);
+    enc.set_compression(png::Compression::Fast);
+    enc.set_filter(png::FilterType::Paeth);
+    enc.set_adaptive_filter(png::AdaptiveFilterType::NonAdaptive);
+    let mut w = enc.write_header()?;
+    w.write_image_data(pixels)?;
+    w.finish()
 }
 
 /// A temporary name beside `path` with the same extension (plotters picks the format itself).
@@ -171,10 +197,51 @@ fn plot_error(path: &Path, message: String) -> CliError {
     }
 }
 
+/// A panel ready to draw: its axis ranges and its series' finite points, thinned ([`thin`]).
+struct Prepared<'a> {
+    panel: &'a Panel,
+    x: (f64, f64),
+    y: (f64, f64),
+    series: Vec<Vec<(f64, f64)>>,
+}
+
+impl<'a> Prepared<'a> {
+    fn of(panel: &'a Panel) -> Self {
+        let finite = |p: &&(f64, f64)| p.0.is_finite() && p.1.is_finite();
+        let all = || {
+            panel
+                .series
+                .iter()
+                .flat_map(|s| s.points.iter().filter(finite))
+        };
+        let x = range(all().map(|p| p.0));
+        let (y0, mut y1) = range(all().map(|p| p.1));
+        // Headroom above the curves for the legend's box (one line per labelled series).
+        let labels = panel.series.iter().filter(|s| !s.label.is_empty()).count();
+        if labels > 1 {
+            y1 += (y1 - y0) * (0.06 * labels as f64).min(0.5);
+        }
+        let series = panel
+            .series
+            .iter()
+            .map(|s| {
+                let pts: Vec<(f64, f64)> = s.points.iter().filter(finite).copied().collect();
+                thin(&pts, x, THIN_BUCKETS)
+            })
+            .collect();
+        Prepared {
+            panel,
+            x,
+            y: (y0, y1),
+            series,
+        }
+    }
+}
+
 fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     title: &str,
-    panels: &[Panel],
+    panels: &[Prepared],
     columns: usize,
     rows: usize,
 ) -> Result<(), String> {
@@ -278,23 +345,11 @@ fn tick(v: f64, span: f64) -> String {
 
 fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
-    panel: &Panel,
+    prepared: &Prepared,
 ) -> Result<(), String> {
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
-    let finite = |p: &&(f64, f64)| p.0.is_finite() && p.1.is_finite();
-    let all = || {
-        panel
-            .series
-            .iter()
-            .flat_map(|s| s.points.iter().filter(finite))
-    };
-    let (x0, x1) = range(all().map(|p| p.0));
-    let (y0, mut y1) = range(all().map(|p| p.1));
-    // Headroom above the curves for the legend's box (one line per labelled series).
-    let labels = panel.series.iter().filter(|s| !s.label.is_empty()).count();
-    if labels > 1 {
-        y1 += (y1 - y0) * (0.06 * labels as f64).min(0.5);
-    }
+    let panel = prepared.panel;
+    let ((x0, x1), (y0, y1)) = (prepared.x, prepared.y);
     let mut chart = ChartBuilder::on(area)
         .caption(&panel.title, ("sans-serif", 18).into_font())
         .margin(10)
@@ -314,10 +369,8 @@ fn draw_panel<DB: DrawingBackend>(
         .draw()
         .map_err(err)?;
     let mut labelled = false;
-    for (i, s) in panel.series.iter().enumerate() {
+    for (i, (s, pts)) in panel.series.iter().zip(&prepared.series).enumerate() {
         let c = colour(i);
-        let all: Vec<(f64, f64)> = s.points.iter().filter(finite).copied().collect();
-        let pts = thin(&all, (x0, x1), THIN_BUCKETS);
         // Long, steep series are drawn 1 px wide: plotters' wide-line rasterizer smears nearly
         // vertical segments (a jump between two 10 ms samples) far outside the panel.
         let width = if pts.len() <= 40 { 2 } else { 1 };

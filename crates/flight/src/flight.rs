@@ -244,14 +244,19 @@ enum Segment {
     Apogee(StateEvent),
 }
 
-/// Room for the record of a flight that runs to `max_time` (one sample per step, plus burn-out
-/// and apogee), capped at `RESERVE_CAP` samples: the record then grows without copying itself
-/// over and over (a large vector's growth is most of a short run's page faults). Only the pages
-/// written are ever touched; the unused rest is returned by `shrink_to_fit` at the end.
+/// Room reserved for the record of a flight (one sample per step, plus burn-out and apogee):
+/// the steps to `max_time`, at most `RESERVE_CAP` (a 327 s flight at 10 ms, e.g. Appendix A's
+/// 28 534 samples), and none for an unrecorded flight. A longer flight's record grows from there.
+///
+/// The cap matters where one process flies many flights (benchmarks, dispersion runs, Python):
+/// a reservation for the whole `max_time` (400 000 samples, 76 MB) is above what the allocator
+/// keeps for reuse, so every flight mapped fresh pages and faulted them in again (+1.8 ms on the
+/// Appendix A flight); 32 768 samples (6.2 MB here) are reused from one flight to the next. A
+/// record that used less than half of it is shrunk at the end.
 fn expected_samples(config: &FlightConfig) -> usize {
-    const RESERVE_CAP: f64 = 400_000.0;
+    const RESERVE_CAP: f64 = 32_768.0;
     let n = (config.max_time_s / config.dt_s).ceil() + 3.0;
-    if n.is_finite() && n > 0.0 {
+    if config.record && n.is_finite() && n > 0.0 {
         n.min(RESERVE_CAP) as usize
     } else {
         0
@@ -563,7 +568,12 @@ impl<'a, E: Engine, const S: usize> FlightRun<'a, E, S> {
         tracker.apogee(apo);
         let events = tracker.finish(apo.t_s);
         let mut record = std::mem::take(&mut self.record);
-        record.samples.shrink_to_fit();
+        // Return the reservation's unused rest only where it is most of it: shrinking a nearly
+        // full record would move it to a smaller block, and the next flight's reservation would
+        // then no longer fit in the memory the allocator keeps (fresh pages, page faults again).
+        if record.samples.len() < record.samples.capacity() / 2 {
+            record.samples.shrink_to_fit();
+        }
         let summary = summarize(&record, &events, self.n as usize + 1);
         FlightOutcome {
             record,

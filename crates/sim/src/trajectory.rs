@@ -7,7 +7,7 @@
 
 use crate::error::{SimError, SimResult};
 use hyflight_flight::engine::EngineChannels;
-use hyflight_flight::record::{FlightRecord, CSV_COLUMNS};
+use hyflight_flight::record::{FlightRecord, Sample, CSV_COLUMNS};
 use std::io::Write;
 
 /// One column's values.
@@ -112,8 +112,8 @@ impl Trajectory {
         for i in 0..self.len() {
             for (k, (_, col)) in self.columns.iter().enumerate() {
                 match col {
-                    ColumnData::Number(v) => out.number(k, v[i]),
-                    ColumnData::Text(v) => out.text(k, v[i]),
+                    ColumnData::Number(v) => out.number(k, v[i])?,
+                    ColumnData::Text(v) => out.text(k, v[i])?,
                 }
             }
             out.end_row()?;
@@ -144,52 +144,116 @@ pub fn check_record<S: EngineChannels>(record: &FlightRecord<S>) -> SimResult<()
 /// columns): byte for byte what `Trajectory::from_record(record)?.write_csv(w)` writes. The
 /// record is checked first ([`check_record`]), so a non-finite number fails before any byte is
 /// written; the error is then an `InvalidData` I/O error carrying the checked message.
-pub fn write_record_csv<S: EngineChannels, W: Write>(
+///
+/// A long record is formatted in two halves at once (rayon): the first is written as it is
+/// formatted while the second is formatted into memory on another thread, then written. The
+/// bytes are the same as one pass (each half starts its repeated-cell cache afresh, which only
+/// changes what is reused, not the text).
+pub fn write_record_csv<S: EngineChannels + Sync, W: Write>(
     record: &FlightRecord<S>,
-    w: W,
+    mut w: W,
 ) -> std::io::Result<()> {
     check_record(record).map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidData, e))?;
+    write_record_csv_checked(record, &mut w)?;
+    w.flush()
+}
+
+/// [`write_record_csv`] of a record already checked by [`check_record`].
+pub(crate) fn write_record_csv_checked<S: EngineChannels + Sync, W: Write>(
+    record: &FlightRecord<S>,
+    w: &mut W,
+) -> std::io::Result<()> {
+    /// Below this many rows one pass is as fast.
+    const SPLIT_AT: usize = 8192;
     let header: Vec<&str> = CSV_COLUMNS.iter().chain(S::COLUMNS).copied().collect();
-    let mut out = CsvRows::new(w, header.len());
-    out.header(&header)?;
+    let samples = &record.samples[..];
+    if samples.len() < SPLIT_AT {
+        let mut out = CsvRows::new(&mut *w, header.len());
+        out.header(&header)?;
+        write_rows::<S, _>(&mut out, samples)?;
+        return out.finish();
+    }
+    let (first, second) = samples.split_at(samples.len() / 2);
+    let columns = header.len();
+    let mut second_text: Option<std::io::Result<Vec<u8>>> = None;
+    let mut first_result = Ok(());
+    // The second half is a task for another thread; the first is formatted and written here
+    // (the writer never leaves this thread). A thread that is free takes the task; if none is,
+    // this thread runs it itself at the end of the scope.
+    rayon::in_place_scope(|scope| {
+        let slot = &mut second_text;
+        scope.spawn(move |_| {
+            *slot = Some((|| {
+                // About the size of the text (≈ 190 bytes a row without engine channels).
+                let mut text = Vec::with_capacity(second.len() * (8 * columns + 40));
+                let mut out = CsvRows::new(&mut text, columns);
+                write_rows::<S, _>(&mut out, second)?;
+                out.finish()?;
+                Ok(text)
+            })());
+        });
+        first_result = (|| {
+            let mut out = CsvRows::new(&mut *w, columns);
+            out.header(&header)?;
+            write_rows::<S, _>(&mut out, first)?;
+            out.finish()
+        })();
+    });
+    first_result?;
+    match second_text {
+        Some(text) => w.write_all(&text?),
+        None => Err(std::io::Error::other(
+            "the second half of the table was not formatted",
+        )),
+    }
+}
+
+/// The rows of `samples`, in order.
+fn write_rows<S: EngineChannels, W: Write>(
+    out: &mut CsvRows<W>,
+    samples: &[Sample<S>],
+) -> std::io::Result<()> {
     let blank = vec![None; S::COLUMNS.len()];
-    for s in &record.samples {
+    for s in samples {
         let n = s.numbers();
         // CSV_COLUMNS order: 14 numbers, control_branch, kind, then the 3 planar numbers.
         for (k, (_, v)) in n[..14].iter().enumerate() {
-            out.number(k, *v);
+            out.number(k, *v)?;
         }
-        out.text(14, s.control_branch.as_str());
-        out.text(15, s.kind.as_str());
+        out.text(14, s.control_branch.as_str())?;
+        out.text(15, s.kind.as_str())?;
         for (k, (_, v)) in n[14..].iter().enumerate() {
-            out.number(16 + k, *v);
+            out.number(16 + k, *v)?;
         }
         match &s.engine {
             Some(e) => {
                 for (k, x) in e.values().into_iter().enumerate() {
-                    out.number(CSV_COLUMNS.len() + k, Some(x));
+                    out.number(CSV_COLUMNS.len() + k, Some(x))?;
                 }
             }
             None => {
                 for (k, x) in blank.iter().enumerate() {
-                    out.number(CSV_COLUMNS.len() + k, *x);
+                    out.number(CSV_COLUMNS.len() + k, *x)?;
                 }
             }
         }
         out.end_row()?;
     }
-    out.finish()
+    Ok(())
 }
 
 /// CSV rows formatted into one reused buffer handed to the writer in large pieces (no String
 /// per cell or row). A number equal (bit for bit) to the one above it in its column reuses that
 /// cell's text instead of formatting it again: a coasting flight repeats its mass, thrust, Isp…
-/// on every row. Numbers are written shortest round-trip (ryu), so the text is the same either
-/// way.
+/// on every row. Numbers are written shortest round-trip ([`shortest`]), so the text is the same
+/// either way.
 struct CsvRows<W: Write> {
     w: W,
+    /// The rows not yet written: `buf[..pos]`. `buf` has a fixed length, so that a cell is
+    /// copied as a fixed-size block (24 bytes) and only `pos` moves by the cell's length.
     buf: Vec<u8>,
-    ryu: ryu::Buffer,
+    pos: usize,
+    digits: zmij::Buffer,
     /// Per column: the bits of the last number formatted and its text.
     last: Vec<(u64, [u8; 24], u8)>,
     first_in_row: bool,
@@ -197,65 +261,119 @@ struct CsvRows<W: Write> {
 
 impl<W: Write> CsvRows<W> {
     const FLUSH_AT: usize = 1 << 16;
+    /// Room kept for one cell (a separator and at most 24 bytes of text).
+    const CELL: usize = 32;
 
     fn new(w: W, columns: usize) -> Self {
         CsvRows {
             w,
-            buf: Vec::with_capacity(Self::FLUSH_AT + 4096),
-            ryu: ryu::Buffer::new(),
+            buf: vec![0; Self::FLUSH_AT + Self::CELL],
+            pos: 0,
+            digits: zmij::Buffer::new(),
             // A NaN pattern no finite number has: the first number of a column is formatted.
             last: vec![(f64::NAN.to_bits(), [0; 24], 0); columns],
             first_in_row: true,
         }
     }
 
-    fn header(&mut self, names: &[&str]) -> std::io::Result<()> {
-        self.buf.extend_from_slice(names.join(",").as_bytes());
-        self.buf.push(b'\n');
+    #[cold]
+    #[inline(never)]
+    fn flush_buf(&mut self) -> std::io::Result<()> {
+        self.w.write_all(&self.buf[..self.pos])?;
+        self.pos = 0;
         Ok(())
     }
 
-    fn sep(&mut self) {
+    fn header(&mut self, names: &[&str]) -> std::io::Result<()> {
+        self.w.write_all(names.join(",").as_bytes())?;
+        self.w.write_all(b"\n")
+    }
+
+    /// The separator before a cell; the room for the cell is there afterwards.
+    #[inline(always)]
+    fn sep(&mut self) -> std::io::Result<()> {
+        if self.pos + Self::CELL > self.buf.len() {
+            self.flush_buf()?;
+        }
         if !self.first_in_row {
-            self.buf.push(b',');
+            self.buf[self.pos] = b',';
+            self.pos += 1;
         }
         self.first_in_row = false;
+        Ok(())
     }
 
     /// Column `k`'s cell: the number, or empty for `None`.
-    fn number(&mut self, k: usize, v: Option<f64>) {
-        self.sep();
-        let Some(x) = v else { return };
+    #[inline(always)]
+    fn number(&mut self, k: usize, v: Option<f64>) -> std::io::Result<()> {
+        self.sep()?;
+        let Some(x) = v else { return Ok(()) };
         let bits = x.to_bits();
         let (last_bits, text, len) = &mut self.last[k];
         if *last_bits != bits {
-            let s = self.ryu.format_finite(x).as_bytes();
-            text[..s.len()].copy_from_slice(s);
-            *len = s.len() as u8;
+            *len = shortest(&mut self.digits, x, text) as u8;
             *last_bits = bits;
         }
-        self.buf.extend_from_slice(&text[..*len as usize]);
+        self.buf[self.pos..self.pos + 24].copy_from_slice(text);
+        self.pos += *len as usize;
+        Ok(())
     }
 
-    fn text(&mut self, _k: usize, v: &str) {
-        self.sep();
-        self.buf.extend_from_slice(v.as_bytes());
+    #[inline(always)]
+    fn text(&mut self, _k: usize, v: &str) -> std::io::Result<()> {
+        self.sep()?;
+        let v = v.as_bytes();
+        if v.len() < Self::CELL {
+            self.buf[self.pos..self.pos + v.len()].copy_from_slice(v);
+            self.pos += v.len();
+            Ok(())
+        } else {
+            self.flush_buf()?;
+            self.w.write_all(v)
+        }
     }
 
+    #[inline(always)]
     fn end_row(&mut self) -> std::io::Result<()> {
-        self.buf.push(b'\n');
+        if self.pos + 1 > self.buf.len() {
+            self.flush_buf()?;
+        }
+        self.buf[self.pos] = b'\n';
+        self.pos += 1;
         self.first_in_row = true;
-        if self.buf.len() >= Self::FLUSH_AT {
-            self.w.write_all(&self.buf)?;
-            self.buf.clear();
+        if self.pos >= Self::FLUSH_AT {
+            self.flush_buf()?;
         }
         Ok(())
     }
 
     fn finish(mut self) -> std::io::Result<()> {
-        self.w.write_all(&self.buf)?;
+        self.flush_buf()?;
         self.w.flush()
     }
+}
+
+/// The shortest text that reads back as `x` (finite), written into `out`; returns its length.
+/// Plain decimals from 1e-5 up to 1e16, exponent form outside (`1e16`, `2.5e-7`, no `+`), as
+/// ryu spells them (the tables' format before zmij). The digits come from zmij (a Schubfach/yy
+/// shortest-digit algorithm, about twice as fast as ryu here); its only difference in spelling,
+/// the `+` of a positive exponent, is dropped, so a table is the same text whichever is used.
+#[inline]
+pub(crate) fn shortest(digits: &mut zmij::Buffer, x: f64, out: &mut [u8; 24]) -> usize {
+    let s = digits.format_finite(x).as_bytes();
+    if x.abs() < 1e16 {
+        // Plain decimal or a negative exponent: no `+`.
+        out[..s.len()].copy_from_slice(s);
+        return s.len();
+    }
+    let mut n = 0;
+    for &b in s {
+        if b != b'+' {
+            out[n] = b;
+            n += 1;
+        }
+    }
+    n
 }
 
 #[inline]
@@ -283,7 +401,48 @@ fn non_finite(column: &str, t_s: f64, value: f64) -> SimError {
 mod tests {
     use super::*;
     use hyflight_flight::control::ControlBranch;
-    use hyflight_flight::record::{Sample, SampleKind};
+    use hyflight_flight::record::SampleKind;
+
+    fn text_of(x: f64) -> String {
+        let mut out = [0u8; 24];
+        let n = shortest(&mut zmij::Buffer::new(), x, &mut out);
+        String::from_utf8(out[..n].to_vec()).unwrap()
+    }
+
+    /// The spelling the tables had with ryu: plain decimals in [1e-5, 1e16), exponent form
+    /// outside it without a `+`.
+    #[test]
+    fn regress_shortest_keeps_the_ryu_spelling() {
+        for (x, want) in [
+            (0.0, "0.0"),
+            (-0.0, "-0.0"),
+            (1.0, "1.0"),
+            (0.1 + 0.2, "0.30000000000000004"),
+            (72.73085296515826, "72.73085296515826"),
+            (1e-5, "0.00001"),
+            (9.9e-6, "9.9e-6"),
+            (1.5e-4, "0.00015"),
+            (1e15, "1000000000000000.0"),
+            (1e16, "1e16"),
+            (-2.5e-12, "-2.5e-12"),
+            (1.7976931348623157e308, "1.7976931348623157e308"),
+            (5e-324, "5e-324"),
+        ] {
+            assert_eq!(text_of(x), want, "{x:e}");
+        }
+    }
+
+    proptest::proptest! {
+        /// Every finite f64 reads back bit for bit from its text, which never holds a `+`.
+        #[test]
+        fn shortest_round_trips(bits in proptest::prelude::any::<u64>()) {
+            let x = f64::from_bits(bits);
+            proptest::prop_assume!(x.is_finite());
+            let t = text_of(x);
+            proptest::prop_assert!(!t.contains('+'), "{}", t);
+            proptest::prop_assert_eq!(t.parse::<f64>().unwrap().to_bits(), bits);
+        }
+    }
 
     #[derive(Debug, Clone)]
     struct Two(f64, f64);

@@ -561,15 +561,135 @@ fn add(y: &State, h: f64, k: &State) -> State {
     o
 }
 
-/// The upper atmosphere with the default steps, integrated once per process.
+/// Magic and layout version of [`UpperAtmosphere::to_bytes`].
+const TABLE_MAGIC: &[u8; 8] = b"HYFUA76\x01";
+/// f64 values per interval in [`UpperAtmosphere::to_bytes`]: ρ cubic, a cubic, 1/h, ln n cubic.
+const TABLE_PER_INTERVAL: usize = 13;
+
+/// The default table (what [`UpperAtmosphere::integrated`] computes), written by
+/// `cargo run -p hyflight-flight --release --example upper_table -- crates/flight/src/atmosphere/upper_table.bin`
+/// and checked against a fresh integration by the test
+/// `regress_embedded_table_is_the_integrated_table`. It spares every process the integration
+/// (10.8 M instructions, about 1.5 ms: a tenth of a whole `hyflight simulate` of Appendix A).
+static EMBEDDED_TABLE: &[u8] = include_bytes!("upper_table.bin");
+
+impl UpperAtmosphere {
+    /// The table with the default node spacings, integrated afresh (module docs).
+    pub fn integrated() -> Self {
+        Self::with_steps(STEP_LOW_M, STEP_HIGH_M)
+    }
+
+    /// The table as bytes: magic, the interval count, the intervals below 150 km and both
+    /// inverse spacings, then 13 f64 per interval (ρ and a cubics, 1/h, ln n cubic), all little
+    /// endian. [`UpperAtmosphere::from_bytes`] reads it back bit for bit.
+    pub fn to_bytes(&self) -> Vec<u8> {
+        let mut out = Vec::with_capacity(40 + 8 * TABLE_PER_INTERVAL * self.lean.len());
+        out.extend_from_slice(TABLE_MAGIC);
+        out.extend_from_slice(&(self.lean.len() as u64).to_le_bytes());
+        out.extend_from_slice(&(self.n_low as u64).to_le_bytes());
+        out.extend_from_slice(&self.inv_low.to_le_bytes());
+        out.extend_from_slice(&self.inv_high.to_le_bytes());
+        for (l, iv) in self.lean.iter().zip(&self.intervals) {
+            for v in l.rho.iter().chain(&l.a).chain([&iv.inv_h]).chain(&iv.ln_n) {
+                out.extend_from_slice(&v.to_le_bytes());
+            }
+        }
+        out
+    }
+
+    /// A table written by [`UpperAtmosphere::to_bytes`]; `None` if the bytes are not one (wrong
+    /// magic, length or counts, a non-finite value).
+    pub fn from_bytes(b: &[u8]) -> Option<Self> {
+        let u64_at = |k: usize| -> Option<u64> {
+            Some(u64::from_le_bytes(b.get(k..k + 8)?.try_into().ok()?))
+        };
+        let f64_at = |k: usize| -> Option<f64> { u64_at(k).map(f64::from_bits) };
+        if b.get(..8)? != TABLE_MAGIC {
+            return None;
+        }
+        let n = usize::try_from(u64_at(8)?).ok()?;
+        let n_low = usize::try_from(u64_at(16)?).ok()?;
+        let (inv_low, inv_high) = (f64_at(24)?, f64_at(32)?);
+        if n == 0 || n_low >= n || b.len() != 40 + 8 * TABLE_PER_INTERVAL * n {
+            return None;
+        }
+        let mut lean = Vec::with_capacity(n);
+        let mut intervals = Vec::with_capacity(n);
+        for k in 0..n {
+            let base = 40 + 8 * TABLE_PER_INTERVAL * k;
+            let mut v = [0.0; TABLE_PER_INTERVAL];
+            for (j, x) in v.iter_mut().enumerate() {
+                *x = f64_at(base + 8 * j)?;
+                if !x.is_finite() {
+                    return None;
+                }
+            }
+            lean.push(Lean {
+                rho: [v[0], v[1], v[2], v[3]],
+                a: [v[4], v[5], v[6], v[7]],
+            });
+            intervals.push(Interval {
+                inv_h: v[8],
+                ln_n: [v[9], v[10], v[11], v[12]],
+            });
+        }
+        (inv_low.is_finite() && inv_high.is_finite()).then_some(UpperAtmosphere {
+            lean,
+            intervals,
+            inv_low,
+            inv_high,
+            n_low,
+        })
+    }
+}
+
+/// The upper atmosphere with the default steps, once per process: the embedded table (integrated
+/// afresh only if it could not be read, which the tests rule out).
 pub fn shared() -> &'static UpperAtmosphere {
     static UPPER: std::sync::OnceLock<UpperAtmosphere> = std::sync::OnceLock::new();
-    UPPER.get_or_init(|| UpperAtmosphere::with_steps(STEP_LOW_M, STEP_HIGH_M))
+    UPPER.get_or_init(|| {
+        UpperAtmosphere::from_bytes(EMBEDDED_TABLE).unwrap_or_else(UpperAtmosphere::integrated)
+    })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The embedded table is what the integration gives: bit for bit where it was written (x86-64
+    /// Linux, glibc's libm), to 1e-12 relative elsewhere (another libm's exp/pow may round
+    /// differently in the last bit).
+    #[test]
+    fn regress_embedded_table_is_the_integrated_table() {
+        let embedded = UpperAtmosphere::from_bytes(EMBEDDED_TABLE).expect("embedded table reads");
+        let fresh = UpperAtmosphere::integrated();
+        if cfg!(all(target_arch = "x86_64", target_os = "linux")) {
+            assert!(
+                embedded.to_bytes() == fresh.to_bytes(),
+                "crates/flight/src/atmosphere/upper_table.bin is stale: regenerate it with \
+                 `cargo run -p hyflight-flight --release --example upper_table -- \
+                 crates/flight/src/atmosphere/upper_table.bin`"
+            );
+        }
+        let (a, b) = (embedded.to_bytes(), fresh.to_bytes());
+        assert_eq!(a.len(), b.len());
+        assert_eq!(a[..24], b[..24]);
+        for (x, y) in a[24..].chunks(8).zip(b[24..].chunks(8)) {
+            let x = f64::from_le_bytes(x.try_into().unwrap());
+            let y = f64::from_le_bytes(y.try_into().unwrap());
+            assert!((x - y).abs() <= 1e-12 * y.abs().max(1e-300), "{x} vs {y}");
+        }
+        // The bytes round-trip, and anything else is refused.
+        assert_eq!(
+            UpperAtmosphere::from_bytes(&fresh.to_bytes()),
+            Some(fresh.clone())
+        );
+        assert_eq!(UpperAtmosphere::from_bytes(&a[..a.len() - 8]), None);
+        assert_eq!(UpperAtmosphere::from_bytes(b"HYFUA76"), None);
+        let mut nan = a.clone();
+        nan[40..48].copy_from_slice(&f64::NAN.to_le_bytes());
+        assert_eq!(UpperAtmosphere::from_bytes(&nan), None);
+    }
 
     #[test]
     fn upper_grid_is_converged() {

@@ -68,8 +68,9 @@ pub struct TableMeta {
 
 fn num(v: f64) -> String {
     if v.is_finite() {
-        let mut b = ryu::Buffer::new();
-        b.format_finite(v).to_string()
+        let mut out = [0u8; 24];
+        let n = crate::trajectory::shortest(&mut zmij::Buffer::new(), v, &mut out);
+        String::from_utf8_lossy(&out[..n]).into_owned()
     } else if v.is_nan() {
         "NaN".into()
     } else if v > 0.0 {
