@@ -149,7 +149,13 @@ pub trait Engine {
 const EMPTY_FRACTION: f64 = 1e-12;
 
 /// ṁ_min of a constant-Isp engine.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+///
+/// In a case file, `[engine.min_flow]` reads into it (default: ratio 0): `type = "ratio"` with
+/// `ratio` (ṁ_min/ṁ_max), or `type = "linear_altitude"` with `intercept`, `slope_per_km` and
+/// `ceiling` (a length, e.g. "14.31 km"). A key of the other type, a missing key or another
+/// `type` is a read error naming it; the ranges are [`MinFlow::check`]'s.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(try_from = "MinFlowTable")]
 pub enum MinFlow {
     /// ṁ_min = ratio · ṁ_max at every altitude.
     Ratio(f64),
@@ -160,6 +166,78 @@ pub enum MinFlow {
         slope_per_km: f64,
         ceiling_m: f64,
     },
+}
+
+impl Default for MinFlow {
+    /// No throttle floor: ṁ_min = 0.
+    fn default() -> Self {
+        MinFlow::Ratio(0.0)
+    }
+}
+
+/// `[engine.min_flow]` as written: a plain table (not a serde-tagged enum) so that a wrong type
+/// of a value names its key and line.
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MinFlowTable {
+    #[serde(rename = "type")]
+    kind: String,
+    #[serde(default)]
+    ratio: Option<f64>,
+    #[serde(default)]
+    intercept: Option<f64>,
+    #[serde(default)]
+    slope_per_km: Option<f64>,
+    #[serde(default, deserialize_with = "optional_length")]
+    ceiling: Option<f64>,
+}
+
+fn optional_length<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+    use serde::Deserialize;
+    Option::<hyflight_numerics::units::Quantity>::deserialize(d)?
+        .map(|q| {
+            q.si("ceiling", hyflight_numerics::units::Dim::Length)
+                .map_err(|e| serde::de::Error::custom(e.message))
+        })
+        .transpose()
+}
+
+impl TryFrom<MinFlowTable> for MinFlow {
+    type Error = String;
+
+    fn try_from(t: MinFlowTable) -> Result<Self, String> {
+        let kind = t.kind.as_str();
+        let need = |key: &str, v: Option<f64>| {
+            v.ok_or_else(|| format!("`{key}` is required with type = \"{kind}\""))
+        };
+        let refuse = |keys: &[(&str, bool)]| -> Result<(), String> {
+            match keys.iter().find(|(_, given)| *given) {
+                Some((k, _)) => Err(format!("`{k}` is not a key of type = \"{kind}\"")),
+                None => Ok(()),
+            }
+        };
+        match kind {
+            "ratio" => {
+                refuse(&[
+                    ("intercept", t.intercept.is_some()),
+                    ("slope_per_km", t.slope_per_km.is_some()),
+                    ("ceiling", t.ceiling.is_some()),
+                ])?;
+                Ok(MinFlow::Ratio(need("ratio", t.ratio)?))
+            }
+            "linear_altitude" => {
+                refuse(&[("ratio", t.ratio.is_some())])?;
+                Ok(MinFlow::LinearInAltitude {
+                    intercept: need("intercept", t.intercept)?,
+                    slope_per_km: need("slope_per_km", t.slope_per_km)?,
+                    ceiling_m: need("ceiling", t.ceiling)?,
+                })
+            }
+            other => Err(format!(
+                "type '{other}' is not one of \"ratio\", \"linear_altitude\""
+            )),
+        }
+    }
 }
 
 impl MinFlow {
@@ -188,38 +266,49 @@ impl MinFlow {
         }
     }
 
-    fn validate(&self) -> FlightResult<()> {
+    /// The range check, each value by its case-file key in `[engine.min_flow]`: a ratio in
+    /// [0, 1]; an intercept in [0, 1] (a ratio of flows at sea level), a slope ≤ 0 (the
+    /// separation limit falls with altitude) and a ceiling > 0.
+    pub fn check(&self) -> Result<(), hyflight_numerics::FieldError> {
+        use hyflight_numerics::check::{check, positive};
         match *self {
             MinFlow::Ratio(r) => {
-                if !(r.is_finite() && (0.0..=1.0).contains(&r)) {
-                    return Err(FlightError::OutOfRange {
-                        field: "engine.min_flow.ratio",
-                        value: r,
-                        bound: "must be in [0, 1]".into(),
-                    });
-                }
+                check(
+                    "ratio",
+                    r,
+                    |v| (0.0..=1.0).contains(&v),
+                    "must be in [0, 1]",
+                )?;
             }
             MinFlow::LinearInAltitude {
                 intercept,
                 slope_per_km,
                 ceiling_m,
             } => {
-                for (field, v) in [
-                    ("engine.min_flow.intercept", intercept),
-                    ("engine.min_flow.slope_per_km", slope_per_km),
-                    ("engine.min_flow.ceiling", ceiling_m),
-                ] {
-                    if !v.is_finite() {
-                        return Err(FlightError::OutOfRange {
-                            field,
-                            value: v,
-                            bound: "must be finite".into(),
-                        });
-                    }
-                }
+                check(
+                    "intercept",
+                    intercept,
+                    |v| (0.0..=1.0).contains(&v),
+                    "must be in [0, 1] (a ratio of flows at sea level)",
+                )?;
+                check(
+                    "slope_per_km",
+                    slope_per_km,
+                    |v| v <= 0.0,
+                    "must be <= 0 (the separation limit falls with altitude)",
+                )
+                .map_err(|e| e.unit("1/km"))?;
+                positive("ceiling", ceiling_m).map_err(|e| e.unit("m"))?;
             }
         }
         Ok(())
+    }
+
+    fn validate(&self) -> FlightResult<()> {
+        self.check().map_err(|error| FlightError::InvalidSetting {
+            table: "engine.min_flow.",
+            error,
+        })
     }
 }
 

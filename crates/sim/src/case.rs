@@ -15,7 +15,11 @@
 //! bounds live; this module only adds the table path and the file to the message. So are
 //! `[throttle]` and `[simulation]` (`hyflight_flight::control::ThrottleSettings`,
 //! `hyflight_flight::flight::SimulationSettings`, from which the flight's `FlightConfig` is
-//! built). `[drag]`'s choice of C_D source stays here (a `cd_file` is relative to the case
+//! built), and `[engine.min_flow]` (`hyflight_flight::engine::MinFlow`). What stays here is the
+//! case file's own composition, which no single model type holds: `[vehicle]` (its
+//! `final_mass` means the propellant for `constant_isp` and a check for `eng_file`; `diameter`
+//! or `reference_area`), `[engine]`'s own keys (`max_flow` or `liftoff_acceleration`, which needs
+//! the vehicle's mass; paths relative to the case file), and `[drag]`'s choice of C_D source (a `cd_file` is relative to the case
 //! file); its checks are the drag module's (`CdTable`, `check_k_cd`). A serde error (a wrong
 //! unit, an unknown key) names the file and the dotted TOML path too (`crate::toml_path`).
 //!
@@ -122,8 +126,10 @@ pub struct ConstantIspSpec {
     /// Net upward acceleration at lift-off at full flow: ṁ_max = m0 (a0 + g0)/(Isp g0).
     #[serde(default)]
     pub liftoff_acceleration: Option<Quantity>,
+    /// `[engine.min_flow]`: the flight crate's ṁ_min model itself (read with its default,
+    /// checked by `MinFlow::check`).
     #[serde(default)]
-    pub min_flow: MinFlowSpec,
+    pub min_flow: MinFlow,
 }
 
 /// `[engine]` with `type = "eng_file"`.
@@ -135,112 +141,6 @@ pub struct EngFileSpec {
     #[allow(dead_code)]
     pub kind: Option<String>,
     pub path: PathBuf,
-}
-
-/// `[engine.min_flow]`: ṁ_min / ṁ_max, by `type`: `"ratio"` (a constant `ratio` in [0, 1]) or
-/// `"linear_altitude"` (`intercept + slope_per_km · x[km]` below `ceiling`, 0 above: Eq. 39). A
-/// plain table (not a tagged enum) so that a type error names its key and line.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct MinFlowSpec {
-    #[serde(rename = "type")]
-    pub kind: String,
-    #[serde(default)]
-    pub ratio: Option<f64>,
-    #[serde(default)]
-    pub intercept: Option<f64>,
-    #[serde(default)]
-    pub slope_per_km: Option<f64>,
-    #[serde(default)]
-    pub ceiling: Option<Quantity>,
-}
-
-impl Default for MinFlowSpec {
-    fn default() -> Self {
-        MinFlowSpec {
-            kind: "ratio".into(),
-            ratio: Some(0.0),
-            intercept: None,
-            slope_per_km: None,
-            ceiling: None,
-        }
-    }
-}
-
-impl MinFlowSpec {
-    /// The checked ṁ_min model.
-    fn build(&self) -> SimResult<MinFlow> {
-        let need = |key: &str, v: Option<f64>| {
-            v.ok_or_else(|| {
-                SimError::input(
-                    format!("engine.min_flow.{key}"),
-                    format!("is required with type = \"{}\"", self.kind),
-                )
-            })
-        };
-        let extra = |keys: &[(&str, bool)]| -> SimResult<()> {
-            for (k, given) in keys {
-                if *given {
-                    return Err(SimError::input(
-                        format!("engine.min_flow.{k}"),
-                        format!("is not a key of type = \"{}\"", self.kind),
-                    ));
-                }
-            }
-            Ok(())
-        };
-        match self.kind.as_str() {
-            "ratio" => {
-                extra(&[
-                    ("intercept", self.intercept.is_some()),
-                    ("slope_per_km", self.slope_per_km.is_some()),
-                    ("ceiling", self.ceiling.is_some()),
-                ])?;
-                let r = check(
-                    "engine.min_flow.ratio",
-                    need("ratio", self.ratio)?,
-                    "",
-                    |v| (0.0..=1.0).contains(&v),
-                    "must be in [0, 1]",
-                )?;
-                Ok(MinFlow::Ratio(r))
-            }
-            "linear_altitude" => {
-                extra(&[("ratio", self.ratio.is_some())])?;
-                let ceiling = self.ceiling.as_ref().ok_or_else(|| {
-                    SimError::input(
-                        "engine.min_flow.ceiling",
-                        "is required with type = \"linear_altitude\"",
-                    )
-                })?;
-                Ok(MinFlow::LinearInAltitude {
-                    intercept: check(
-                        "engine.min_flow.intercept",
-                        need("intercept", self.intercept)?,
-                        "",
-                        |v| (0.0..=1.0).contains(&v),
-                        "must be in [0, 1] (a ratio of flows at sea level)",
-                    )?,
-                    slope_per_km: check(
-                        "engine.min_flow.slope_per_km",
-                        need("slope_per_km", self.slope_per_km)?,
-                        "1/km",
-                        |v| v <= 0.0,
-                        "must be <= 0 (the separation limit falls with altitude)",
-                    )?,
-                    ceiling_m: positive(
-                        "engine.min_flow.ceiling",
-                        ceiling.si("engine.min_flow.ceiling", Dim::Length)?,
-                        "m",
-                    )?,
-                })
-            }
-            other => Err(SimError::input(
-                "engine.min_flow.type",
-                format!("'{other}' is not one of \"ratio\", \"linear_altitude\""),
-            )),
-        }
-    }
 }
 
 /// `[engine]` with `type = "hybrid"`: the paper's rocket. Every table below it is optional and
@@ -477,8 +377,10 @@ pub fn build_case(file: CaseFile, base_dir: &Path) -> SimResult<Case> {
             let mf = m_final.ok_or_else(|| {
                 SimError::input("vehicle.final_mass", "required with a constant_isp engine")
             })?;
-            let min = min_flow.build()?;
-            let engine = ConstantIspEngine::new(isp, mdot_max, min, m0 - mf)?;
+            min_flow
+                .check()
+                .map_err(|e| SimError::field_in("engine.min_flow.", e))?;
+            let engine = ConstantIspEngine::new(isp, mdot_max, *min_flow, m0 - mf)?;
             (vehicle, CaseEngine::ConstantIsp(engine))
         }
         EngineSpec::N2o { motor } => {

@@ -272,3 +272,88 @@ fn a_serde_error_names_the_file_and_the_toml_path() {
         "{e}"
     );
 }
+
+/// `[engine.min_flow]` is the flight crate's `MinFlow` itself: the keys of each `type`, the unit of
+/// `ceiling`, and `MinFlow::check`'s ranges, each error with the file and the TOML path.
+#[test]
+fn min_flow_is_the_flight_crate_model() {
+    let appendix_a = std::fs::read_to_string(root().join("cases/appendix_a.toml")).unwrap();
+    let s = Scenario::from_toml_str(&appendix_a, root()).unwrap();
+    match &s.case().engine {
+        CaseEngine::ConstantIsp(e) => {
+            // Eq. 39 in SI: the ceiling read from "14.31 km".
+            let f = hyflight_flight::engine::MinFlow::APPENDIX_A;
+            for x in [0.0, 5_000.0, 14_000.0, 14_310.0, 20_000.0] {
+                let q = hyflight_flight::engine::EngineQuery {
+                    t_s: 0.0,
+                    altitude_m: x,
+                    velocity_m_s: 0.0,
+                    mass_kg: 2100.0,
+                    ambient_pressure_pa: 101_325.0,
+                    dt_s: 0.01,
+                };
+                use hyflight_flight::engine::Engine;
+                let r = e.min_flow(&q).unwrap() / e.max_flow(&q).unwrap();
+                assert!((r - f.ratio(x)).abs() < 1e-12, "{x}: {r} vs {}", f.ratio(x));
+            }
+        }
+        _ => panic!("appendix_a is a constant_isp case"),
+    }
+    let table = |body: &str| {
+        let head = appendix_a.split("[engine.min_flow]").next().unwrap();
+        let tail = &appendix_a[appendix_a.find("[drag]").unwrap()..];
+        format!("{head}[engine.min_flow]\n{body}\n\n{tail}")
+    };
+    for (name, body, wanted) in [
+        (
+            "mf_missing",
+            "type = \"linear_altitude\"\nintercept = 0.5\nceiling = \"14 km\"",
+            &[
+                "engine.min_flow",
+                "`slope_per_km` is required with type = \"linear_altitude\"",
+            ][..],
+        ),
+        (
+            "mf_foreign",
+            "type = \"ratio\"\nratio = 0.2\nceiling = \"14 km\"",
+            &[
+                "engine.min_flow",
+                "`ceiling` is not a key of type = \"ratio\"",
+            ],
+        ),
+        (
+            "mf_type",
+            "type = \"quadratic\"\nratio = 0.2",
+            &["engine.min_flow", "type 'quadratic' is not one of"],
+        ),
+        (
+            "mf_unit",
+            "type = \"linear_altitude\"\nintercept = 0.5\nslope_per_km = -0.03\nceiling = \"14 s\"",
+            &["engine.min_flow.ceiling", "not a unit of Length"],
+        ),
+        (
+            "mf_range",
+            "type = \"ratio\"\nratio = 1.5",
+            &[
+                "engine.min_flow.ratio",
+                "1.5 is out of range: must be in [0, 1]",
+            ],
+        ),
+        (
+            "mf_slope",
+            "type = \"linear_altitude\"\nintercept = 0.5\nslope_per_km = 0.03\nceiling = \"14 km\"",
+            &["engine.min_flow.slope_per_km", "must be <= 0"],
+        ),
+        (
+            "mf_unknown",
+            "type = \"ratio\"\nratio = 0.2\nratoi = 0.3",
+            &["engine.min_flow", "ratoi"],
+        ),
+    ] {
+        let (msg, path) = load_error(name, &table(body));
+        assert!(msg.contains(&*path.to_string_lossy()), "{name}: {msg}");
+        for w in wanted {
+            assert!(msg.contains(w), "{name}: '{w}' not in: {msg}");
+        }
+    }
+}
