@@ -2,8 +2,8 @@
 //! atmosphere as CSV) and `hyflight simulate` (one vertical flight from a TOML case file).
 //!
 //! Case files (see cases/appendix_a.toml, cases/paper/) have the tables `[vehicle]`, `[engine]`
-//! (its `type` selects `constant_isp`, `eng_file` or `hybrid`: a tagged enum), `[drag]`,
-//! `[control]` and `[simulation]`. A `hybrid` engine is the paper's rocket: sized from its gross
+//! (its `type` selects `constant_isp`, `eng_file`, `hybrid` or `n2o`: a tagged enum), `[drag]`,
+//! `[throttle]` and `[simulation]` (hyflight_sim::case). A `hybrid` engine is the paper's rocket: sized from its gross
 //! mass and gross O/F (§IV, docs/model.md §7; no `[vehicle]` table) and flown coupled with its motor,
 //! O/F-controlled or with a constant swirl number (§V, docs/model.md §11); trajectory.csv then also
 //! carries the motor channels, summary.json the sizing and the flight's metrics (docs/model.md §12).

@@ -1,5 +1,5 @@
 //! The coupled hybrid flight of the paper (sizing → motor → flight loop), 2100 kg, gross O/F 1.9,
-//! Appendix A drag fit: one O/F-controlled flight (issue target ≤ 100 ms), one uncontrolled flight
+//! Appendix A drag fit: one O/F-controlled flight (target ≤ 100 ms), one uncontrolled flight
 //! at its known constant Sg (searched once in the set-up, not timed), and the Eq. 36 share replay
 //! (three motor re-evaluations per logged step) of the controlled flight.
 //!

@@ -3,16 +3,17 @@
 //! over the model crates (`hyflight-thermo`, `hyflight-motor`, `hyflight-flight`). The `hyflight`
 //! binary and the Python package are thin shells over it.
 //!
-//! Fly a case file and print its apogee:
+//! Fly one of the paper's rockets (sized from its gross mass and O/F, its hybrid motor coupled to
+//! the flight at every step) and print its apogee:
 //!
 //! ```
 //! # let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
 //! # std::env::set_current_dir(&root).unwrap();
 //! use hyflight_sim::Scenario;
-//! let s = Scenario::load("cases/appendix_a.toml")?;
+//! let s = Scenario::load("cases/paper/m233_of1.9_controlled.toml")?;
 //! let f = s.fly()?;
 //! println!("{}: apogee {:.1} km", s.name(), f.summary().apogee_m * 1e-3);
-//! # assert!(f.summary().apogee_m > 300e3);
+//! # assert!(f.summary().apogee_m > 100e3);
 //! # Ok::<(), hyflight_sim::SimError>(())
 //! ```
 //!
