@@ -3,10 +3,11 @@
 //!
 //! Case files (see cases/appendix_a.toml, cases/paper/) have the tables `[vehicle]`, `[engine]`
 //! (its `type` selects `constant_isp`, `eng_file`, `hybrid` or `n2o`: a tagged enum), `[drag]`,
-//! `[throttle]` and `[simulation]` (hyflight_sim::case). A `hybrid` engine is the paper's rocket: sized from its gross
-//! mass and gross O/F (§IV, docs/model.md §7; no `[vehicle]` table) and flown coupled with its motor,
-//! O/F-controlled or with a constant swirl number (§V, docs/model.md §11); trajectory.csv then also
-//! carries the motor channels, summary.json the sizing and the flight's metrics (docs/model.md §12).
+//! `[throttle]` and `[simulation]` (hyflight_sim::case). A `hybrid` engine is the paper's
+//! rocket: sized from its gross mass and gross O/F (§IV, docs/model.md §7; no `[vehicle]`
+//! table) and flown coupled with its motor, O/F-controlled or with a constant swirl number (§V,
+//! docs/model.md §11); trajectory.csv then also carries the motor channels, summary.json the
+//! sizing and the flight's metrics (docs/model.md §12).
 //! Quantities may carry units ("656 mm", "260 s"); they are converted to SI here, once, and
 //! checked with the field, the value and the bound in every error. No non-finite number is ever
 //! written: a NaN in a time series fails the case with the column and the time.
