@@ -518,41 +518,58 @@ mod tests {
     /// number fails before anything is written).
     #[test]
     fn record_csv_eq_trajectory_csv() {
-        let mut samples = Vec::new();
-        for k in 0..300 {
-            let t = k as f64 * 0.01;
-            let engine = (k < 120).then_some(Two(3e6 - k as f64, 1.5));
-            let kind = if k == 299 {
-                SampleKind::Apogee
-            } else {
-                SampleKind::Step
-            };
-            let mut s = sample(t, kind, engine);
-            s.mass_kg = if k < 120 {
-                100.0 - 0.1 * k as f64
-            } else {
-                88.0
-            };
-            s.min_throttle_ratio = (k % 7 == 0).then_some(0.25 + k as f64 * 1e-9);
-            s.downrange_m = (k > 200).then_some(-1.5e-7 * k as f64);
-            samples.push(s);
-        }
-        let rec = FlightRecord { samples };
-        let mut a = Vec::new();
-        Trajectory::from_record(&rec)
-            .unwrap()
-            .write_csv(&mut a)
-            .unwrap();
-        let mut b = Vec::new();
-        write_record_csv(&rec, &mut b).unwrap();
-        assert_eq!(String::from_utf8(a).unwrap(), String::from_utf8(b).unwrap());
+        // 300 rows: one pass; 20 001 rows: the two-halves path (an odd count, a half boundary
+        // inside a run of repeated cells).
+        for n in [300usize, 20_001] {
+            let mut samples = Vec::new();
+            for k in 0..n {
+                let t = k as f64 * 0.01;
+                let engine = (k < 120).then_some(Two(3e6 - k as f64, 1.5));
+                let kind = if k == n - 1 {
+                    SampleKind::Apogee
+                } else {
+                    SampleKind::Step
+                };
+                let mut s = sample(t, kind, engine);
+                s.mass_kg = if k < 120 {
+                    100.0 - 0.1 * k as f64
+                } else {
+                    88.0
+                };
+                s.min_throttle_ratio = (k % 7 == 0).then_some(0.25 + k as f64 * 1e-9);
+                s.downrange_m = (k > 200).then_some(-1.5e-7 * k as f64);
+                s.mach = if k > n / 3 {
+                    1e17 + k as f64 * 1e3
+                } else {
+                    0.01
+                };
+                samples.push(s);
+            }
+            let rec = FlightRecord { samples };
+            let mut a = Vec::new();
+            Trajectory::from_record(&rec)
+                .unwrap()
+                .write_csv(&mut a)
+                .unwrap();
+            let mut b = Vec::new();
+            write_record_csv(&rec, &mut b).unwrap();
+            assert_eq!(a.len(), b.len(), "{n} rows");
+            assert!(a == b, "{n} rows: the texts differ");
+            let text = String::from_utf8(b).unwrap();
+            assert_eq!(text.lines().count(), n + 1);
+            assert!(
+                text.contains(",1e17,") || text.contains("e17,"),
+                "exponent form written"
+            );
+            assert!(!text.contains('+'));
 
-        let mut bad = rec.clone();
-        bad.samples[150].drag_n = f64::INFINITY;
-        let mut c = Vec::new();
-        let e = write_record_csv(&bad, &mut c).unwrap_err().to_string();
-        assert!(e.contains("drag_n") && e.contains("1.5"), "{e}");
-        assert!(c.is_empty());
+            let mut bad = rec.clone();
+            bad.samples[150].drag_n = f64::INFINITY;
+            let mut c = Vec::new();
+            let e = write_record_csv(&bad, &mut c).unwrap_err().to_string();
+            assert!(e.contains("drag_n") && e.contains("1.5"), "{e}");
+            assert!(c.is_empty());
+        }
     }
 
     /// No NaN or inf reaches a trajectory table: the error names the column and the time.
