@@ -232,7 +232,12 @@ pub fn run_simulate(a: SimulateArgs) -> CliResult<()> {
     };
     // The destination is checked before the flight spends its time.
     output::prepare_dir(&a.out)?;
-    let flight = scenario.fly()?;
+    // trajectory.csv is written into a temporary file while the rocket flies (for a vertical
+    // plain flight; after it otherwise), and kept only if everything below passes: an error
+    // drops `target`, which removes the temporary file.
+    let traj_path = a.out.join("trajectory.csv");
+    let (target, w) = output::AtomicTarget::create(&traj_path)?;
+    let (flight, written) = scenario.fly_writing_trajectory(w)?;
     let compared = match &compared_scenario {
         Some(c) => Some(c.fly()?),
         None => None,
@@ -240,8 +245,10 @@ pub fn run_simulate(a: SimulateArgs) -> CliResult<()> {
     for w in flight.warnings() {
         eprintln!("warning: {}: {w}", scenario.name());
     }
-    // Everything is checked before anything is written.
+    // Everything is checked before anything is written (a non-finite number: its column and
+    // time, whether or not the table's writer met it first).
     flight.check_trajectory()?;
+    let table = written.map_err(|e| hyflight_sim::SimError::io(&traj_path, e))?;
     let summary = simulate_summary_json(
         &scenario,
         &a.case,
@@ -265,10 +272,9 @@ pub fn run_simulate(a: SimulateArgs) -> CliResult<()> {
             "comparison_motor.svg",
         ],
     )?;
-    // The table is written while the figures are drawn.
-    let traj_path = a.out.join("trajectory.csv");
-    let (written, figures) = rayon::join(
-        || output::write_atomic(&traj_path, |w| flight.write_trajectory_csv(w)),
+    // The table is synced and renamed while the figures are drawn.
+    let (committed, figures) = rayon::join(
+        || target.commit(table),
         || {
             figures(
                 &a,
@@ -279,7 +285,7 @@ pub fn run_simulate(a: SimulateArgs) -> CliResult<()> {
             )
         },
     );
-    written?;
+    committed?;
     figures?;
     output::write_text(&a.out.join("summary.json"), &summary_text)?;
     out!("{}", flight_summary(scenario.name(), &flight))?;

@@ -206,6 +206,39 @@ pub fn fly_with<E: Engine, const S: usize>(
     }
 }
 
+/// Samples handed to [`fly_observed`]'s observer at a time (the last call may have fewer).
+pub const OBSERVE_EVERY: usize = 2048;
+
+/// [`fly`] that also hands the record to `observe` while it grows: every [`OBSERVE_EVERY`]
+/// samples the ones added since the last call, in order, and the rest at apogee before it
+/// returns, so that the calls together see the whole record exactly once, as the outcome holds
+/// it (samples are never changed once recorded). Nothing is observed of an unrecorded flight; a
+/// flight that fails stops the calls where it failed. For consumers that work beside the flight
+/// (a trajectory table written while the rocket is still flying).
+pub fn fly_observed<E: Engine>(
+    vehicle: &Vehicle,
+    engine: &mut E,
+    atmosphere: &StandardAtmosphere,
+    config: &FlightConfig,
+    mut observe: impl FnMut(&[Sample<E::Sample>]),
+) -> FlightResult<FlightOutcome<E::Sample>> {
+    let mut run = FlightRun::new(vehicle, engine, atmosphere, config, &RK4)?;
+    let mut seen = 0;
+    loop {
+        if let Some(outcome) = run.step()? {
+            if seen < outcome.record.samples.len() {
+                observe(&outcome.record.samples[seen..]);
+            }
+            return Ok(outcome);
+        }
+        let samples = &run.record.samples;
+        if samples.len() >= seen + OBSERVE_EVERY {
+            observe(&samples[seen..]);
+            seen = samples.len();
+        }
+    }
+}
+
 /// The state of a flight in progress: one [`FlightRun::step`] per time step.
 struct FlightRun<'a, E: Engine, const S: usize> {
     vehicle: &'a Vehicle,

@@ -401,3 +401,47 @@ fn a_bad_setting_names_its_case_file_path() {
     };
     assert_eq!(t.check().unwrap_err().field, "delta");
 }
+
+/// The observed flight hands over the whole record exactly once, in order, in pieces of at most
+/// `OBSERVE_EVERY` samples, and flies the same flight as `fly`, bit for bit.
+#[test]
+fn observed_flight_sees_the_record_once_and_flies_the_same() {
+    use hyflight_flight::flight::{fly_observed, OBSERVE_EVERY};
+    let atm = StandardAtmosphere::new();
+    let case = appendix_a(ControlLaw::B, APPENDIX_A_K_CD).unwrap();
+    let plain = fly(&case.vehicle, &mut case.engine.clone(), &atm, &case.config).unwrap();
+    let mut seen = Vec::new();
+    let mut calls = 0;
+    let observed = fly_observed(
+        &case.vehicle,
+        &mut case.engine.clone(),
+        &atm,
+        &case.config,
+        |s: &[hyflight_flight::record::Sample]| {
+            assert!(!s.is_empty() && s.len() <= OBSERVE_EVERY + 3, "{}", s.len());
+            seen.extend_from_slice(s);
+            calls += 1;
+        },
+    )
+    .unwrap();
+    assert_eq!(observed.record, plain.record);
+    assert_eq!(observed.summary, plain.summary);
+    assert_eq!(seen, plain.record.samples);
+    assert!(
+        calls >= plain.record.samples.len() / OBSERVE_EVERY,
+        "{calls} calls"
+    );
+    // Unrecorded: nothing to observe.
+    let mut unrecorded = case.config;
+    unrecorded.record = false;
+    let mut n = 0;
+    fly_observed(
+        &case.vehicle,
+        &mut case.engine.clone(),
+        &atm,
+        &unrecorded,
+        |s: &[hyflight_flight::record::Sample]| n += s.len(),
+    )
+    .unwrap();
+    assert_eq!(n, 0);
+}

@@ -141,6 +141,61 @@ impl Scenario {
         &self.case
     }
 
+    /// [`Scenario::fly`], writing the trajectory table as CSV into `w` (the same bytes as
+    /// [`Flight::write_trajectory_csv`]). A vertical flight of a constant-Isp, `.eng` or N2O
+    /// engine writes the table on a thread of its own while the rocket flies (the record handed
+    /// over in pieces, [`hyflight_flight::flight::fly_observed`]); any other case flies first
+    /// and writes after. The flight's error is the error; the table's own outcome (an I/O error,
+    /// or `InvalidData` at a non-finite number, which [`Flight::check_trajectory`] words with
+    /// its column and time) comes beside the flight, with the writer, flushed, on success.
+    pub fn fly_writing_trajectory<W: std::io::Write + Send>(
+        &self,
+        w: W,
+    ) -> SimResult<(Flight, std::io::Result<W>)> {
+        let c = &self.case;
+        let label = || self.path.clone().unwrap_or_else(|| PathBuf::from("<case>"));
+        let in_file = |e: hyflight_flight::FlightError| SimError::from(e).in_file(&label());
+        if c.launch.is_some() || !c.config.record {
+            let f = self.fly()?;
+            let mut w = w;
+            let written = f.write_trajectory_csv(&mut w).map(|()| w);
+            return Ok((f, written));
+        }
+        let atm = StandardAtmosphere::new();
+        let name = c.file.name.clone();
+        let flown = match &c.engine {
+            CaseEngine::ConstantIsp(e) => {
+                let (o, written) = fly_streamed(&c.vehicle, &mut e.clone(), &atm, c, w);
+                let mut o = o.map_err(in_file)?;
+                o.warnings.extend(c.notes.iter().cloned());
+                (Flown::Plain(Box::new(o)), written)
+            }
+            CaseEngine::EngFile(e) => {
+                let (o, written) = fly_streamed(&c.vehicle, &mut e.clone(), &atm, c, w);
+                let mut o = o.map_err(in_file)?;
+                o.warnings.extend(c.notes.iter().cloned());
+                (Flown::Plain(Box::new(o)), written)
+            }
+            CaseEngine::N2o(e) => {
+                let (o, written) = fly_streamed(&c.vehicle, &mut (**e).clone(), &atm, c, w);
+                (Flown::N2o(Box::new(o.map_err(in_file)?)), written)
+            }
+            CaseEngine::Hybrid(_) => {
+                let f = self.fly()?;
+                let mut w = w;
+                let written = f.write_trajectory_csv(&mut w).map(|()| w);
+                return Ok((f, written));
+            }
+        };
+        Ok((
+            Flight {
+                name,
+                flown: flown.0,
+            },
+            flown.1,
+        ))
+    }
+
     /// Fly the case (for a hybrid: size, search the constant Sg if needed, fly coupled).
     pub fn fly(&self) -> SimResult<Flight> {
         let atm = StandardAtmosphere::new();
@@ -191,6 +246,66 @@ impl Scenario {
             flown,
         })
     }
+}
+
+/// One vertical flight whose trajectory table is written into `w` by another thread while it
+/// flies: the flight thread sends each observed piece of the record (a copy) down a channel; the
+/// writer checks and formats it. The writer stops writing at its first error but keeps
+/// receiving, so the flight never waits for it.
+fn fly_streamed<E, W>(
+    vehicle: &hyflight_flight::flight::Vehicle,
+    engine: &mut E,
+    atm: &StandardAtmosphere,
+    case: &Case,
+    w: W,
+) -> (FlightResult<FlightOutcome<E::Sample>>, std::io::Result<W>)
+where
+    E: hyflight_flight::engine::Engine,
+    E::Sample: Send + Sync,
+    W: std::io::Write + Send,
+{
+    use crate::trajectory::RecordCsvStream;
+    use hyflight_flight::record::Sample;
+    let (tx, rx) = std::sync::mpsc::channel::<Vec<Sample<E::Sample>>>();
+    let mut written: Option<std::io::Result<W>> = None;
+    let mut outcome = None;
+    // The writer is a task for rayon's pool; the flight runs on this thread. (From inside the
+    // pool, with no other worker free, the task waits until the flight is over and then writes:
+    // the same bytes, only later.)
+    rayon::in_place_scope(|scope| {
+        let slot = &mut written;
+        scope.spawn(move |_| {
+            let mut table = RecordCsvStream::<E::Sample, W>::new(w);
+            for piece in rx {
+                if let Ok(t) = &mut table {
+                    if let Err(e) = t.push(&piece) {
+                        table = Err(e);
+                    }
+                }
+            }
+            *slot = Some(table.and_then(RecordCsvStream::finish));
+        });
+        // Owned by this body, so that the channel closes (and the writer ends) however the
+        // body ends.
+        let tx = tx;
+        outcome = Some(hyflight_flight::flight::fly_observed(
+            vehicle,
+            engine,
+            atm,
+            &case.config,
+            |piece: &[Sample<E::Sample>]| {
+                // A closed channel means the writer is gone; its outcome says why.
+                let _ = tx.send(piece.to_vec());
+            },
+        ));
+        drop(tx);
+    });
+    let written = written.unwrap_or_else(|| {
+        Err(std::io::Error::other(
+            "the trajectory table's writer did not finish",
+        ))
+    });
+    (outcome.expect("the scope's body ran"), written)
 }
 
 /// Set `path` (dot-separated) in `table` to `v`, creating tables on the way.

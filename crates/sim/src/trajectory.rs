@@ -125,7 +125,12 @@ impl Trajectory {
 /// Check that every number of a flight record's table is finite (the error names the column and
 /// the time), without building the table: what [`Trajectory::from_record`] refuses.
 pub fn check_record<S: EngineChannels>(record: &FlightRecord<S>) -> SimResult<()> {
-    for s in &record.samples {
+    check_samples(&record.samples)
+}
+
+/// [`check_record`] of some of a record's samples.
+fn check_samples<S: EngineChannels>(samples: &[Sample<S>]) -> SimResult<()> {
+    for s in samples {
         for (name, v) in s.numbers() {
             if let Some(x) = v {
                 finite(name, s.t_s, x)?;
@@ -350,6 +355,48 @@ impl<W: Write> CsvRows<W> {
     fn finish(mut self) -> std::io::Result<()> {
         self.flush_buf()?;
         self.w.flush()
+    }
+
+    /// [`CsvRows::finish`], giving the writer back.
+    fn into_inner(mut self) -> std::io::Result<W> {
+        self.flush_buf()?;
+        self.w.flush()?;
+        Ok(self.w)
+    }
+}
+
+/// A trajectory table written while its record grows, piece by piece in order (the pieces
+/// [`hyflight_flight::flight::fly_observed`] hands over): the same bytes as
+/// [`write_record_csv`] of the whole record. Each piece is checked before it is written, so
+/// the table stops at the first non-finite number (an `InvalidData` error naming the column and
+/// the time); the caller writes into a temporary file and keeps it only if everything passed.
+pub struct RecordCsvStream<S: EngineChannels, W: Write> {
+    rows: CsvRows<W>,
+    _channels: std::marker::PhantomData<S>,
+}
+
+impl<S: EngineChannels, W: Write> RecordCsvStream<S, W> {
+    /// Start the table: its header goes to `w`.
+    pub fn new(w: W) -> std::io::Result<Self> {
+        let header: Vec<&str> = CSV_COLUMNS.iter().chain(S::COLUMNS).copied().collect();
+        let mut rows = CsvRows::new(w, header.len());
+        rows.header(&header)?;
+        Ok(RecordCsvStream {
+            rows,
+            _channels: std::marker::PhantomData,
+        })
+    }
+
+    /// The next samples of the record, in order.
+    pub fn push(&mut self, samples: &[Sample<S>]) -> std::io::Result<()> {
+        check_samples(samples)
+            .map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidData, e))?;
+        write_rows::<S, _>(&mut self.rows, samples)
+    }
+
+    /// The table is complete: everything flushed to the writer, which is given back.
+    pub fn finish(self) -> std::io::Result<W> {
+        self.rows.into_inner()
     }
 }
 
