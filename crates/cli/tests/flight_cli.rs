@@ -302,3 +302,34 @@ fn simulate_compare_writes_fig14() {
     assert!(b > a && (b - 339_700.0).abs() < 1.0, "{b} {a}");
     assert_eq!(s["compare"]["law"], "a");
 }
+
+/// A flight that fails after its table has started (trajectory.csv is written while the rocket
+/// flies) leaves no file behind: no table, no temporary file, no summary, no figure.
+#[test]
+fn a_failed_flight_leaves_no_file() {
+    let text = std::fs::read_to_string(repo().join("cases/appendix_a.toml")).unwrap();
+    let dir = scratch("failed_flight");
+    let case = dir.join("case.toml");
+    std::fs::write(
+        &case,
+        text.replace("max_time = \"3600 s\"", "max_time = \"60 s\""),
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let o = run(&[
+        "simulate",
+        case.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(!o.status.success(), "a 60 s limit ends before apogee");
+    assert!(
+        stderr(&o).contains("max_time") || stderr(&o).contains("60"),
+        "{}",
+        stderr(&o)
+    );
+    let left: Vec<_> = std::fs::read_dir(&out)
+        .map(|d| d.map(|e| e.unwrap().file_name()).collect())
+        .unwrap_or_default();
+    assert!(left.is_empty(), "files left: {left:?}");
+}
