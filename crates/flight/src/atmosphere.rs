@@ -16,7 +16,7 @@
 //!
 //! **From 86 to 1000 km** the 1976 upper atmosphere (module [`upper`]): its four temperature
 //! layers and the number densities of N2, O, O2, Ar, He and H from the standard's diffusion and
-//! flux equations, integrated once per process; p = n k T and ρ = Σ n_i m_i / N_A. At 86 km the two
+//! flux equations, integrated once (the embedded table of `upper`); p = n k T and ρ = Σ n_i m_i / N_A. At 86 km the two
 //! parts meet with a step of 1.1e-5 relative in p, 8.6e-6 in ρ and 2e-8 in a (the standard's own
 //! rounding of its 86 km number densities); the speed of sound above 86 km is a Mach-number
 //! convention (see [`upper`]).
@@ -117,7 +117,7 @@ pub struct StandardAtmosphere {
     base_p_pa: [f64; 8],
     /// Per-layer constants of the lean density/speed-of-sound path.
     lean: [LeanLayer; 8],
-    /// The 86–1000 km part (integrated once per process, shared).
+    /// The 86–1000 km part (the embedded table, read once per process, shared).
     upper: &'static upper::UpperAtmosphere,
 }
 
