@@ -44,3 +44,18 @@ fn a_failing_flight_is_the_error() {
         hyflight_sim::error_chain(&s.fly().unwrap_err())
     );
 }
+
+/// From inside a pool whose one thread is the caller, the writer's task runs after the flight
+/// (nothing waits on anything): the same table.
+#[test]
+fn streamed_table_from_the_only_worker_of_a_pool() {
+    let s = Scenario::load(root().join("cases/appendix_a.toml")).unwrap();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let (f, written) = pool.install(|| s.fly_writing_trajectory(Vec::new()).unwrap());
+    let mut after = Vec::new();
+    f.write_trajectory_csv(&mut after).unwrap();
+    assert!(written.unwrap() == after);
+}
