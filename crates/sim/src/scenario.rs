@@ -143,57 +143,48 @@ impl Scenario {
 
     /// [`Scenario::fly`], writing the trajectory table as CSV into `w` (the same bytes as
     /// [`Flight::write_trajectory_csv`]). A vertical flight of a constant-Isp, `.eng` or N2O
-    /// engine writes the table on a thread of its own while the rocket flies (the record handed
-    /// over in pieces, [`hyflight_flight::flight::fly_observed`]); any other case flies first
-    /// and writes after. The flight's error is the error; the table's own outcome (an I/O error,
-    /// or `InvalidData` at a non-finite number, which [`Flight::check_trajectory`] words with
-    /// its column and time) comes beside the flight, with the writer, flushed, on success.
+    /// engine writes the table on another thread while the rocket flies (the record handed over
+    /// in pieces, [`hyflight_flight::flight::fly_observed`]); any other case flies first and
+    /// writes after. The flight's error is the error; the table's own outcome (an I/O error, or
+    /// `InvalidData` at a non-finite number, which [`Flight::check_trajectory`] words with its
+    /// column and time) comes beside the flight, with the writer, flushed, on success.
     pub fn fly_writing_trajectory<W: std::io::Write + Send>(
         &self,
-        w: W,
+        mut w: W,
     ) -> SimResult<(Flight, std::io::Result<W>)> {
         let c = &self.case;
         let label = || self.path.clone().unwrap_or_else(|| PathBuf::from("<case>"));
         let in_file = |e: hyflight_flight::FlightError| SimError::from(e).in_file(&label());
-        if c.launch.is_some() || !c.config.record {
-            let f = self.fly()?;
-            let mut w = w;
-            let written = f.write_trajectory_csv(&mut w).map(|()| w);
-            return Ok((f, written));
-        }
+        let streamed = c.launch.is_none() && c.config.record;
         let atm = StandardAtmosphere::new();
-        let name = c.file.name.clone();
-        let flown = match &c.engine {
-            CaseEngine::ConstantIsp(e) => {
+        let (flown, written) = match &c.engine {
+            CaseEngine::ConstantIsp(e) if streamed => {
                 let (o, written) = fly_streamed(&c.vehicle, &mut e.clone(), &atm, c, w);
-                let mut o = o.map_err(in_file)?;
-                o.warnings.extend(c.notes.iter().cloned());
-                (Flown::Plain(Box::new(o)), written)
+                (self.plain(o.map_err(in_file)?), written)
             }
-            CaseEngine::EngFile(e) => {
+            CaseEngine::EngFile(e) if streamed => {
                 let (o, written) = fly_streamed(&c.vehicle, &mut e.clone(), &atm, c, w);
-                let mut o = o.map_err(in_file)?;
-                o.warnings.extend(c.notes.iter().cloned());
-                (Flown::Plain(Box::new(o)), written)
+                (self.plain(o.map_err(in_file)?), written)
             }
-            CaseEngine::N2o(e) => {
+            CaseEngine::N2o(e) if streamed => {
                 let (o, written) = fly_streamed(&c.vehicle, &mut (**e).clone(), &atm, c, w);
                 (Flown::N2o(Box::new(o.map_err(in_file)?)), written)
             }
-            CaseEngine::Hybrid(_) => {
+            // Planar, unrecorded and hybrid flights: fly, then write.
+            _ => {
                 let f = self.fly()?;
-                let mut w = w;
                 let written = f.write_trajectory_csv(&mut w).map(|()| w);
                 return Ok((f, written));
             }
         };
-        Ok((
-            Flight {
-                name,
-                flown: flown.0,
-            },
-            flown.1,
-        ))
+        let name = c.file.name.clone();
+        Ok((Flight { name, flown }, written))
+    }
+
+    /// A plain flight's outcome with the case's notes among its warnings.
+    fn plain(&self, mut o: FlightOutcome) -> Flown {
+        o.warnings.extend(self.case.notes.iter().cloned());
+        Flown::Plain(Box::new(o))
     }
 
     /// Fly the case (for a hybrid: size, search the constant Sg if needed, fly coupled).
@@ -203,9 +194,7 @@ impl Scenario {
         let label = || self.path.clone().unwrap_or_else(|| PathBuf::from("<case>"));
         // Vertical 1-D (the paper's) without [launch]; planar with it.
         let plain = |outcome: FlightResult<FlightOutcome>| -> SimResult<Flown> {
-            let mut o = outcome.map_err(|e| SimError::from(e).in_file(&label()))?;
-            o.warnings.extend(c.notes.iter().cloned());
-            Ok(Flown::Plain(Box::new(o)))
+            Ok(self.plain(outcome.map_err(|e| SimError::from(e).in_file(&label()))?))
         };
         let flown = match &c.engine {
             CaseEngine::ConstantIsp(e) => {
@@ -267,12 +256,11 @@ where
     use crate::trajectory::RecordCsvStream;
     use hyflight_flight::record::Sample;
     let (tx, rx) = std::sync::mpsc::channel::<Vec<Sample<E::Sample>>>();
-    let mut written: Option<std::io::Result<W>> = None;
-    let mut outcome = None;
+    let mut written = None;
     // The writer is a task for rayon's pool; the flight runs on this thread. (From inside the
-    // pool, with no other worker free, the task waits until the flight is over and then writes:
-    // the same bytes, only later.)
-    rayon::in_place_scope(|scope| {
+    // pool, with no other worker free, the task runs when the flight is over: the same bytes,
+    // only later.)
+    let outcome = rayon::in_place_scope(|scope| {
         let slot = &mut written;
         scope.spawn(move |_| {
             let mut table = RecordCsvStream::<E::Sample, W>::new(w);
@@ -288,7 +276,7 @@ where
         // Owned by this body, so that the channel closes (and the writer ends) however the
         // body ends.
         let tx = tx;
-        outcome = Some(hyflight_flight::flight::fly_observed(
+        hyflight_flight::flight::fly_observed(
             vehicle,
             engine,
             atm,
@@ -297,15 +285,14 @@ where
                 // A closed channel means the writer is gone; its outcome says why.
                 let _ = tx.send(piece.to_vec());
             },
-        ));
-        drop(tx);
+        )
     });
     let written = written.unwrap_or_else(|| {
         Err(std::io::Error::other(
             "the trajectory table's writer did not finish",
         ))
     });
-    (outcome.expect("the scope's body ran"), written)
+    (outcome, written)
 }
 
 /// Set `path` (dot-separated) in `table` to `v`, creating tables on the way.
