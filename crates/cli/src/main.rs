@@ -93,6 +93,21 @@ enum Command {
 #[global_allocator]
 static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
+/// Transparent huge pages off for this process, for the long runs that fly many flights on
+/// every thread (`paper`, `dispersion`, `identify`). mimalloc maps its arenas with huge pages
+/// where the kernel allows them: a short run (`simulate`) then touches its fresh memory in a few
+/// hundred faults instead of thousands, but a long run that frees and reuses memory on two
+/// threads has huge pages zeroed again and again (`hyflight paper`: 1.4–2.1 s of system time
+/// instead of 0.6 s, 5.3–5.5 s wall instead of 4.5–4.6 s; docs/speed.md). A kernel without the
+/// setting leaves things as they are.
+fn no_transparent_huge_pages() {
+    #[cfg(target_os = "linux")]
+    // SAFETY: PR_SET_THP_DISABLE takes plain integers and touches no memory of ours.
+    unsafe {
+        libc::prctl(libc::PR_SET_THP_DISABLE, 1, 0, 0, 0);
+    }
+}
+
 fn main() -> ExitCode {
     // A closed pipe (`hyflight atmosphere ... | head`) ends the process quietly, as Unix tools
     // do, instead of an error at every write.
@@ -101,6 +116,12 @@ fn main() -> ExitCode {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
     let cli = Cli::parse();
+    if matches!(
+        cli.command,
+        Command::Paper(_) | Command::Dispersion(_) | Command::Identify(_)
+    ) {
+        no_transparent_huge_pages();
+    }
     let result = match cli.command {
         Command::Rocket(a) => cmd_rocket::run(*a),
         Command::Design(a) => cmd_flight::run_design(a),
