@@ -16,10 +16,10 @@
 //!
 //! **From 86 to 1000 km** the 1976 upper atmosphere (module [`upper`]): its four temperature
 //! layers and the number densities of N2, O, O2, Ar, He and H from the standard's diffusion and
-//! flux equations, integrated once (the embedded table of `upper`); p = n k T and ρ = Σ n_i m_i / N_A. At 86 km the two
-//! parts meet with a step of 1.1e-5 relative in p, 8.6e-6 in ρ and 2e-8 in a (the standard's own
-//! rounding of its 86 km number densities); the speed of sound above 86 km is a Mach-number
-//! convention (see [`upper`]).
+//! flux equations, integrated once (the embedded table of `upper`); p = n k T and
+//! ρ = Σ n_i m_i / N_A. At 86 km the two parts meet with a step of 1.1e-5 relative in p, 8.6e-6
+//! in ρ and 2e-8 in a (the standard's own rounding of its 86 km number densities); the speed
+//! of sound above 86 km is a Mach-number convention (see [`upper`]).
 //! Up to 86 km inclusive the model is exactly the lower one above.
 //!
 //! Valid from −5 km to 1000 km (geometric); other altitudes are an error.

@@ -198,12 +198,7 @@ pub fn fly_with<E: Engine, const S: usize>(
     config: &FlightConfig,
     tableau: &ButcherTableau<S>,
 ) -> FlightResult<FlightOutcome<E::Sample>> {
-    let mut run = FlightRun::new(vehicle, engine, atmosphere, config, tableau)?;
-    loop {
-        if let Some(outcome) = run.step()? {
-            return Ok(outcome);
-        }
-    }
+    fly_tableau_observed(vehicle, engine, atmosphere, config, tableau, |_| {})
 }
 
 /// Samples handed to [`fly_observed`]'s observer at a time (the last call may have fewer).
@@ -220,9 +215,21 @@ pub fn fly_observed<E: Engine>(
     engine: &mut E,
     atmosphere: &StandardAtmosphere,
     config: &FlightConfig,
+    observe: impl FnMut(&[Sample<E::Sample>]),
+) -> FlightResult<FlightOutcome<E::Sample>> {
+    fly_tableau_observed(vehicle, engine, atmosphere, config, &RK4, observe)
+}
+
+/// The flight loop: [`fly_with`] handing the record to `observe` as [`fly_observed`] says.
+fn fly_tableau_observed<E: Engine, const S: usize>(
+    vehicle: &Vehicle,
+    engine: &mut E,
+    atmosphere: &StandardAtmosphere,
+    config: &FlightConfig,
+    tableau: &ButcherTableau<S>,
     mut observe: impl FnMut(&[Sample<E::Sample>]),
 ) -> FlightResult<FlightOutcome<E::Sample>> {
-    let mut run = FlightRun::new(vehicle, engine, atmosphere, config, &RK4)?;
+    let mut run = FlightRun::new(vehicle, engine, atmosphere, config, tableau)?;
     let mut seen = 0;
     loop {
         if let Some(outcome) = run.step()? {

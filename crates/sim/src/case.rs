@@ -19,8 +19,8 @@
 //! case file's own composition, which no single model type holds: `[vehicle]` (its
 //! `final_mass` means the propellant for `constant_isp` and a check for `eng_file`; `diameter`
 //! or `reference_area`), `[engine]`'s own keys (`max_flow` or `liftoff_acceleration`, which needs
-//! the vehicle's mass; paths relative to the case file), and `[drag]`'s choice of C_D source (a `cd_file` is relative to the case
-//! file); its checks are the drag module's (`CdTable`, `check_k_cd`). A serde error (a wrong
+//! the vehicle's mass; paths relative to the case file), and `[drag]`'s choice of C_D source (a
+//! `cd_file` is relative to the case file); its checks are the drag module's (`CdTable`, `check_k_cd`). A serde error (a wrong
 //! unit, an unknown key) names the file and the dotted TOML path too (`crate::toml_path`).
 //!
 //! ## Reference

@@ -159,33 +159,21 @@ pub fn write_record_csv<S: EngineChannels + Sync, W: Write>(
     mut w: W,
 ) -> std::io::Result<()> {
     check_record(record).map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidData, e))?;
-    write_record_csv_checked(record, &mut w)?;
-    w.flush()
-}
-
-/// [`write_record_csv`] of a record already checked by [`check_record`].
-pub(crate) fn write_record_csv_checked<S: EngineChannels + Sync, W: Write>(
-    record: &FlightRecord<S>,
-    w: &mut W,
-) -> std::io::Result<()> {
     /// Below this many rows one pass is as fast.
     const SPLIT_AT: usize = 8192;
-    let header: Vec<&str> = CSV_COLUMNS.iter().chain(S::COLUMNS).copied().collect();
     let samples = &record.samples[..];
     if samples.len() < SPLIT_AT {
-        let mut out = CsvRows::new(&mut *w, header.len());
-        out.header(&header)?;
+        let mut out = CsvRows::for_record::<S>(&mut w)?;
         write_rows::<S, _>(&mut out, samples)?;
         return out.finish();
     }
     let (first, second) = samples.split_at(samples.len() / 2);
-    let columns = header.len();
+    let columns = CSV_COLUMNS.len() + S::COLUMNS.len();
     let mut second_text: Option<std::io::Result<Vec<u8>>> = None;
-    let mut first_result = Ok(());
     // The second half is a task for another thread; the first is formatted and written here
     // (the writer never leaves this thread). A thread that is free takes the task; if none is,
     // this thread runs it itself at the end of the scope.
-    rayon::in_place_scope(|scope| {
+    let first_result = rayon::in_place_scope(|scope| {
         let slot = &mut second_text;
         scope.spawn(move |_| {
             *slot = Some((|| {
@@ -197,20 +185,20 @@ pub(crate) fn write_record_csv_checked<S: EngineChannels + Sync, W: Write>(
                 Ok(text)
             })());
         });
-        first_result = (|| {
-            let mut out = CsvRows::new(&mut *w, columns);
-            out.header(&header)?;
-            write_rows::<S, _>(&mut out, first)?;
-            out.finish()
-        })();
+        let mut out = CsvRows::for_record::<S>(&mut w)?;
+        write_rows::<S, _>(&mut out, first)?;
+        out.finish()
     });
     first_result?;
     match second_text {
-        Some(text) => w.write_all(&text?),
-        None => Err(std::io::Error::other(
-            "the second half of the table was not formatted",
-        )),
+        Some(text) => w.write_all(&text?)?,
+        None => {
+            return Err(std::io::Error::other(
+                "the second half of the table was not formatted",
+            ))
+        }
     }
+    w.flush()
 }
 
 /// The rows of `samples`, in order.
@@ -294,6 +282,15 @@ impl<W: Write> CsvRows<W> {
         self.w.write_all(b"\n")
     }
 
+    /// The rows of a flight record's table: its header ([`CSV_COLUMNS`], then the engine's
+    /// channels) already written to `w`.
+    fn for_record<S: EngineChannels>(w: W) -> std::io::Result<Self> {
+        let header: Vec<&str> = CSV_COLUMNS.iter().chain(S::COLUMNS).copied().collect();
+        let mut rows = CsvRows::new(w, header.len());
+        rows.header(&header)?;
+        Ok(rows)
+    }
+
     /// The separator before a cell; the room for the cell is there afterwards.
     #[inline(always)]
     fn sep(&mut self) -> std::io::Result<()> {
@@ -352,9 +349,8 @@ impl<W: Write> CsvRows<W> {
         Ok(())
     }
 
-    fn finish(mut self) -> std::io::Result<()> {
-        self.flush_buf()?;
-        self.w.flush()
+    fn finish(self) -> std::io::Result<()> {
+        self.into_inner().map(drop)
     }
 
     /// [`CsvRows::finish`], giving the writer back.
@@ -378,11 +374,8 @@ pub struct RecordCsvStream<S: EngineChannels, W: Write> {
 impl<S: EngineChannels, W: Write> RecordCsvStream<S, W> {
     /// Start the table: its header goes to `w`.
     pub fn new(w: W) -> std::io::Result<Self> {
-        let header: Vec<&str> = CSV_COLUMNS.iter().chain(S::COLUMNS).copied().collect();
-        let mut rows = CsvRows::new(w, header.len());
-        rows.header(&header)?;
         Ok(RecordCsvStream {
-            rows,
+            rows: CsvRows::for_record::<S>(w)?,
             _channels: std::marker::PhantomData,
         })
     }

@@ -25,8 +25,7 @@
 //! integrals so that one pass does all) are integrated once (by the `upper_table` example into
 //! the embedded `upper_table.bin`, which a test checks against a fresh integration) with classic
 //! RK4 on nodes every 100 m from 86 to 150 km and every 1 km to 1000 km (every breakpoint of the
-//! model is a node; each
-//! interval uses its own piece of every piecewise formula). Between nodes ρ, a and ln n are cubic
+//! model is a node; each interval uses its own piece of every piecewise formula). Between nodes ρ, a and ln n are cubic
 //! Hermite interpolants with the exact node slopes (from the same equations): p, ρ and a are
 //! continuous (but for the standard's own 1e-5 step at 150 km, where H begins), C¹ inside each
 //! interval, and their slopes jump only where the standard's do (M at 100 km). ρ itself, not ln ρ,
